@@ -1,0 +1,13 @@
+# The analysis library (readers and fits) and one program per file in analysis/app.
+file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(ANALYSIS_SOURCES)
+  add_library(densus_analysis STATIC ${ANALYSIS_SOURCES})
+  target_include_directories(densus_analysis PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(densus_analysis PUBLIC GSL::gsl GSL::gslcblas densus_engine)
+  file(GLOB ANALYSIS_APPS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+  foreach(src ${ANALYSIS_APPS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE densus_analysis)
+  endforeach()
+endif()
