@@ -18,6 +18,9 @@ struct Particles {
   std::vector<double> inv_mass;  ///< 1 / mass
   std::vector<double> inv_inertia;  ///< 1 / (m d^2 / 8)
   std::vector<Kind> kind;
+  /// Bulk grains occupy [bulk_begin, bulk_end): the bottom wall's grains come first, then
+  /// the bulk, then the top wall's (make_shear_cell keeps this order).
+  std::size_t bulk_begin = 0, bulk_end = 0;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

@@ -1,0 +1,115 @@
+#include "engine/neighbour_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace densus {
+
+namespace {
+bool listable(const Particles& p, std::size_t i, std::size_t j) {
+  return p.kind[i] == Kind::bulk || p.kind[j] == Kind::bulk;
+}
+}  // namespace
+
+bool NeighbourList::needs_rebuild(const Particles& p, const Box& box) const {
+  if (x_built_.size() != p.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = box.wrap_dx(p.x[i] - x_built_[i]);
+    const double dy = p.y[i] - y_built_[i];
+    if (dx * dx + dy * dy > limit2) return true;
+  }
+  return false;
+}
+
+void NeighbourList::build(const Particles& p, const Box& box) {
+  const std::size_t n = p.size();
+  double rmax = 0.0, ymin = 1e300, ymax = -1e300;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    ymin = std::min(ymin, p.y[i]);
+    ymax = std::max(ymax, p.y[i]);
+  }
+  // Cells no smaller than the largest listed centre distance; fewer than 3 columns would
+  // make the periodic stencil visit a column twice, so then use a single column.
+  const double reach = 2.0 * rmax + skin_;
+  int ncx = static_cast<int>(box.lx / reach);
+  if (ncx < 3) ncx = 1;
+  const int ncy = static_cast<int>((ymax - ymin) / reach) + 1;
+  const double cell_w = box.lx / ncx;
+
+  // Counting sort of the grains by cell.
+  std::vector<std::uint32_t> cell_of(n);
+  cell_start_.assign(static_cast<std::size_t>(ncx) * ncy + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int cx = std::min(static_cast<int>(box.fold_x(p.x[i]) / cell_w), ncx - 1);
+    int cy = std::min(static_cast<int>((p.y[i] - ymin) / reach), ncy - 1);
+    cell_of[i] = static_cast<std::uint32_t>(cy * ncx + cx);
+    ++cell_start_[cell_of[i] + 1];
+  }
+  for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_grains_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_grains_[fill[cell_of[i]]++] = i;
+  }
+
+  // Keep the old list to carry the history over.
+  std::vector<std::uint32_t> old_row(n + 1, 0), old_second = std::move(second);
+  std::vector<double> old_history = std::move(history);
+  for (std::uint32_t i : first) ++old_row[i + 1];
+  for (std::size_t i = 0; i < n; ++i) old_row[i + 1] += old_row[i];
+
+  first.clear();
+  second.clear();
+  history.clear();
+  std::vector<std::uint32_t> row;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = static_cast<int>(cell_of[i] % ncx), cy = static_cast<int>(cell_of[i] / ncx);
+    row.clear();
+    for (int oy = -1; oy <= 1; ++oy) {
+      const int yy = cy + oy;
+      if (yy < 0 || yy >= ncy) continue;
+      for (int ox = (ncx == 1 ? 0 : -1); ox <= (ncx == 1 ? 0 : 1); ++ox) {
+        const int xx = (cx + ox + ncx) % ncx;
+        const std::size_t c = static_cast<std::size_t>(yy) * ncx + xx;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t j = cell_grains_[k];
+          if (j <= i || !listable(p, i, j)) continue;
+          const double dx = box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
+          const double cut = p.radius[i] + p.radius[j] + skin_;
+          if (dx * dx + dy * dy < cut * cut) row.push_back(j);
+        }
+      }
+    }
+    std::sort(row.begin(), row.end());
+    for (std::uint32_t j : row) {
+      double xi = 0.0;
+      if (i + 1 < old_row.size())
+        for (std::uint32_t k = old_row[i]; k < old_row[i + 1]; ++k)
+          if (old_second[k] == j) { xi = old_history[k]; break; }
+      first.push_back(static_cast<std::uint32_t>(i));
+      second.push_back(j);
+      history.push_back(xi);
+    }
+  }
+  x_built_ = p.x;
+  y_built_ = p.y;
+  ++builds_;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
+                                                                       const Box& box,
+                                                                       double skin) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      if (!listable(p, i, j)) continue;
+      const double dx = box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
+      const double cut = p.radius[i] + p.radius[j] + skin;
+      if (dx * dx + dy * dy < cut * cut) pairs.emplace_back(i, j);
+    }
+  return pairs;
+}
+
+}  // namespace densus

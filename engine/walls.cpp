@@ -1,0 +1,48 @@
+#include "engine/walls.hpp"
+
+namespace densus {
+
+void Walls::impose_shear_velocity() {
+  const double v = shear_rate * gap();
+  bottom.vx = -0.5 * v;
+  top.vx = 0.5 * v;
+}
+
+void Walls::place_grains(Particles& p, const Box& box) const {
+  for (const WallBody* w : {&bottom, &top})
+    for (std::size_t k = 0; k < w->grains.size(); ++k) {
+      const std::uint32_t i = w->grains[k];
+      p.x[i] = box.fold_x(w->x_offset[k] + w->x);
+      p.y[i] = w->y_offset[k] + w->y;
+      p.vx[i] = w->vx;
+      p.vy[i] = w->vy;
+      p.omega[i] = 0.0;
+    }
+}
+
+void Walls::collect_forces(const Forces& f) {
+  for (WallBody* w : {&bottom, &top}) {
+    w->fx = 0.0;
+    w->fy = 0.0;
+    for (std::uint32_t i : w->grains) {
+      w->fx += f.fx[i];
+      w->fy += f.fy[i];
+    }
+  }
+}
+
+WallBody make_wall(const Particles& p, std::vector<std::uint32_t> grains, double y,
+                   double mass_factor) {
+  WallBody w;
+  w.y = y;
+  for (std::uint32_t i : grains) {
+    w.x_offset.push_back(p.x[i]);
+    w.y_offset.push_back(p.y[i] - y);
+    w.mass += p.mass[i];
+  }
+  w.mass *= mass_factor;
+  w.grains = std::move(grains);
+  return w;
+}
+
+}  // namespace densus

@@ -1,0 +1,133 @@
+// Velocity Verlet with elastic frictionless contacts: energy conservation, second order,
+// Newton's third law, momentum and angular momentum balance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/preparation.hpp"
+#include "engine/rng.hpp"
+#include "tests/support/free_grains.hpp"
+
+using namespace densus;
+
+namespace {
+LudingParams elastic(double kn) {
+  LudingParams c;
+  c.kn = kn;
+  c.kt = 0.5 * kn;
+  c.beta_n = c.beta_t = 0.0;
+  c.mu_p = 0.0;
+  return c;
+}
+
+/// A dense gas of grains between two walls, confined by the pressure on the top wall.
+Scene confined_gas(std::uint64_t seed) {
+  CellParams cp;
+  cp.n_grains = 120;
+  cp.seed = seed;
+  Scene s = make_shear_cell(cp);
+  // Compact start so that grains collide often.
+  return s;
+}
+
+/// Energy of the closed system: grains, top wall, contact springs and the load's potential.
+double total_energy(const Scene& s, const LudingParams& c) {
+  const WallBody& top = s.walls.top;
+  return kinetic_energy(s) + 0.5 * top.mass * top.vy * top.vy + contact_elastic_energy(s, c) +
+         s.walls.pressure * s.box.lx * top.y;
+}
+}  // namespace
+
+TEST(Integrator, ElasticFrictionlessConservesEnergy) {
+  const LudingParams c = elastic(1e4);
+  Scene s = confined_gas(11);
+  s.dt = contact_limited_dt(c, 0.5, 1.0 / 50);
+  StepPipeline pipeline = scenes::contacts_only(c);
+  s.neighbours.build(s.particles, s.box);
+  compute_forces(s, pipeline);
+  const double e0 = total_energy(s, c);
+  double worst = 0.0, ke_max = 0.0;
+  for (int k = 0; k < 100000; ++k) {
+    advance(s, pipeline);
+    if (k % 100 == 0) {
+      worst = std::max(worst, std::abs(total_energy(s, c) - e0));
+      ke_max = std::max(ke_max, kinetic_energy(s));
+    }
+  }
+  // Verlet's energy error stays bounded, O((omega_0 dt)^2) ~ 1e-2 of the energy in the
+  // colliding contacts, far less of the kinetic energy the falling wall feeds the gas.
+  printf("energy drift %g of max kinetic %g\n", worst, ke_max);
+  EXPECT_LT(worst, 1e-3 * ke_max);
+  EXPECT_GT(pipeline.find<ContactForces>()->contacts + s.neighbours.builds(), 10u);
+}
+
+TEST(Integrator, SecondOrderInTimeStep) {
+  // Same initial state, integrated to the same time with dt, dt/2, dt/4 and a fine reference.
+  const LudingParams c = elastic(1e3);
+  auto run = [&](double dt, double t_end) {
+    Scene s = scenes::free_grains(50.0);
+    Rng rng(5);
+    for (int k = 0; k < 6; ++k) {
+      s.particles.add(10.0 + 0.98 * k, 5.0 + 0.3 * std::sin(k), 1.0, Kind::bulk);
+      s.particles.vx.back() = rng.uniform(-1, 1);
+      s.particles.vy.back() = rng.uniform(-1, 1);
+    }
+    s.dt = dt;
+    StepPipeline pipeline = scenes::contacts_only(c);
+    scenes::finish(s, pipeline);
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int k = 0; k < steps; ++k) advance(s, pipeline);
+    return s.particles;
+  };
+  // dt divides t_end exactly, so every run ends at the same time.
+  const double t_end = 0.4;
+  const double dt = t_end / std::ceil(t_end / contact_limited_dt(c, 1.0, 1.0 / 20));
+  const Particles ref = run(dt / 512, t_end);
+  auto error = [&](const Particles& p) {
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      e = std::max(e, std::hypot(p.x[i] - ref.x[i], p.y[i] - ref.y[i]));
+    return e;
+  };
+  // Contact onsets make single halvings irregular (error terms change sign), so the order is
+  // the least-squares slope of log(error) against log(dt) over six halvings.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const int levels = 6;
+  for (int k = 0; k < levels; ++k) {
+    const double lx = -k * std::log(2.0), ly = std::log(error(run(dt / (1 << k), t_end)));
+    sx += lx; sy += ly; sxx += lx * lx; sxy += lx * ly;
+  }
+  const double order = (levels * sxy - sx * sy) / (levels * sxx - sx * sx);
+  EXPECT_NEAR(order, 2.0, 0.2);
+}
+
+TEST(Integrator, NewtonThirdLawAndMomentumBalance) {
+  LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
+  Scene s = scenes::free_grains(200.0);
+  Rng rng(9);
+  // A cluster of overlapping grains away from the periodic seam, with random motion.
+  for (int k = 0; k < 300; ++k) {
+    s.particles.add(rng.uniform(80, 100), rng.uniform(0, 20), rng.uniform(0.5, 1.5), Kind::bulk);
+    s.particles.vx.back() = rng.uniform(-1, 1);
+    s.particles.vy.back() = rng.uniform(-1, 1);
+    s.particles.omega.back() = rng.uniform(-1, 1);
+  }
+  s.dt = 1e-4;
+  StepPipeline pipeline = scenes::contacts_only(c);
+  scenes::finish(s, pipeline);
+  for (int step = 0; step < 50; ++step) {
+    advance(s, pipeline);
+    double fx = 0, fy = 0, lz = 0, scale = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      fx += s.forces.fx[i];
+      fy += s.forces.fy[i];
+      lz += s.particles.x[i] * s.forces.fy[i] - s.particles.y[i] * s.forces.fx[i] +
+            s.forces.torque[i];
+      scale += std::abs(s.forces.fx[i]) + std::abs(s.forces.fy[i]);
+    }
+    ASSERT_GT(scale, 0.0);
+    EXPECT_LT(std::abs(fx), 1e-12 * scale);
+    EXPECT_LT(std::abs(fy), 1e-12 * scale);
+    EXPECT_LT(std::abs(lz), 1e-12 * scale * 100.0);  // arms up to ~100
+  }
+}

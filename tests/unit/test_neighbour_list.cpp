@@ -1,0 +1,67 @@
+// The Verlet list equals brute force on random polydisperse configurations, periodic images
+// and wall grains included, and the tangential history survives rebuilds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "engine/neighbour_list.hpp"
+#include "engine/rng.hpp"
+
+using namespace densus;
+
+static Particles random_cell(Rng& rng, std::size_t n, double lx, double h) {
+  Particles p;
+  for (double x = 0.0; x < lx - 1.0; x += 1.0) p.add(x + 0.5, 0.0, 1.0, Kind::bottom_wall);
+  p.bulk_begin = p.size();
+  for (std::size_t k = 0; k < n; ++k)
+    p.add(rng.uniform(0.0, lx), rng.uniform(0.0, h), rng.uniform(0.5, 1.5), Kind::bulk);
+  p.bulk_end = p.size();
+  for (double x = 0.0; x < lx - 1.0; x += 1.0) p.add(x + 0.5, h, 1.0, Kind::top_wall);
+  return p;
+}
+
+TEST(NeighbourList, EqualsBruteForce) {
+  Rng rng(7);
+  std::size_t periodic_pairs = 0;
+  for (double lx : {3.0, 5.0, 12.0, 31.7}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const Box box{lx};
+      const Particles p = random_cell(rng, 20 + 30 * trial, lx, 10.0);
+      NeighbourList nl(0.2);
+      nl.build(p, box);
+      auto expected = brute_force_pairs(p, box, 0.2);
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> got;
+      for (std::size_t k = 0; k < nl.size(); ++k) got.emplace_back(nl.first[k], nl.second[k]);
+      std::sort(expected.begin(), expected.end());
+      std::sort(got.begin(), got.end());
+      ASSERT_EQ(got, expected) << "lx=" << lx << " trial=" << trial;
+      periodic_pairs += std::count_if(got.begin(), got.end(), [&](auto q) {
+        return std::abs(p.x[q.first] - p.x[q.second]) > 0.5 * lx;
+      });
+      for (auto [i, j] : got) EXPECT_TRUE(p.is_bulk(i) || p.is_bulk(j));
+    }
+  }
+  EXPECT_GT(periodic_pairs, 10u);  // periodic images are really exercised
+}
+
+TEST(NeighbourList, HistorySurvivesRebuild) {
+  Rng rng(3);
+  const Box box{20.0};
+  Particles p = random_cell(rng, 200, 20.0, 15.0);
+  NeighbourList nl(0.3);
+  nl.build(p, box);
+  for (std::size_t k = 0; k < nl.size(); ++k) nl.history[k] = nl.first[k] * 1000.0 + nl.second[k];
+  // Small moves: every pair that stays listed keeps its value; new pairs start at zero.
+  for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) p.x[i] = box.fold_x(p.x[i] + 0.05);
+  EXPECT_FALSE(nl.needs_rebuild(p, box));
+  for (std::size_t i = p.bulk_begin; i < p.bulk_end; i += 2) p.y[i] += 0.2;
+  EXPECT_TRUE(nl.needs_rebuild(p, box));
+  nl.build(p, box);
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < nl.size(); ++k) {
+    const double tag = nl.first[k] * 1000.0 + nl.second[k];
+    EXPECT_TRUE(nl.history[k] == tag || nl.history[k] == 0.0);
+    kept += (nl.history[k] == tag);
+  }
+  EXPECT_GT(kept, nl.size() / 2);
+}
