@@ -34,3 +34,6 @@ enable_testing()
 add_subdirectory(engine)
 add_subdirectory(analysis)
 add_subdirectory(tests)
+
+add_executable(densus_bench bench/densus_bench.cpp)
+target_link_libraries(densus_bench PRIVATE densus_engine)

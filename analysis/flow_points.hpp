@@ -1,0 +1,41 @@
+#pragma once
+// The measured steady states the fits read: one row per campaign point, each with the control
+// numbers and the measured volume fraction and friction coefficient with standard errors.
+// Read from the engine's points table (columns `I_over_J I J phi phi_err mu mu_err`; other
+// columns, e.g. a K formed with some input alpha, are ignored: the fits recompute
+// K = J + alpha I^2 from I and J with their own alpha).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace densus::analysis {
+
+/// Measured flow points, structure of arrays; all vectors have the same length.
+struct FlowPoints {
+  std::vector<double> I_over_J;      ///< rescaled confining pressure sqrt(rho P) d / eta_f
+  std::vector<double> I;             ///< inertial number
+  std::vector<double> J;             ///< viscous number
+  std::vector<double> phi, phi_err;  ///< volume fraction and its standard error
+  std::vector<double> mu, mu_err;    ///< friction coefficient tau/P and its standard error
+
+  std::size_t size() const { return I.size(); }
+};
+
+/// Reads and checks the points table; errors name the file, line and column.
+FlowPoints read_flow_points(const std::string& path);
+
+/// Throws std::invalid_argument unless all columns have equal length, every value is finite,
+/// I, J, I/J are positive and the standard errors are positive. `source` names the data.
+void check_flow_points(const FlowPoints& points, const std::string& source);
+
+/// One I/J family: the rows sharing a value of I/J.
+struct Family {
+  double I_over_J = 0.0;          ///< the smallest I/J of its rows (they agree within tolerance)
+  std::vector<std::size_t> rows;  ///< row indices into FlowPoints, in input order
+};
+
+/// Groups rows into families of equal I/J within a relative tolerance, sorted by I/J.
+std::vector<Family> group_families(const std::vector<double>& I_over_J,
+                                   double relative_tolerance = 1e-3);
+
+}  // namespace densus::analysis

@@ -1,0 +1,114 @@
+#include "analysis/global_fit.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "analysis/start_values.hpp"
+
+namespace densus::analysis {
+namespace {
+
+/// The laws' constants from a parameter vector laid out as in MasterCurveFit::fit.
+RheologyConstants unpack(Scaling s, std::span<const double> p) {
+  const std::size_t o = s == Scaling::K ? 1 : 0;
+  RheologyConstants c;
+  c.alpha = s == Scaling::K ? p[0] : s == Scaling::J_only ? 0.0 : 1.0;
+  c.phi_c = p[o + 0];
+  c.b = p[o + 1];
+  c.mu_c = p[o + 2];
+  c.mu_F = p[o + 3];
+  c.sqrt_K0 = p[o + 4];
+  return c;
+}
+
+double control_number(Scaling s, double alpha, double I, double J) {
+  switch (s) {
+    case Scaling::K:
+      return K_number(alpha, I, J);
+    case Scaling::J_only:
+      return J;
+    case Scaling::I_only:
+      return I * I;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+const char* scaling_name(Scaling s) {
+  switch (s) {
+    case Scaling::K:
+      return "K";
+    case Scaling::J_only:
+      return "J_only";
+    case Scaling::I_only:
+      return "I_only";
+  }
+  return "?";
+}
+
+double MasterCurveFit::control_number(double I, double J) const {
+  return analysis::control_number(scaling, constants.alpha, I, J);
+}
+
+std::vector<double> control_numbers(const MasterCurveFit& fit, const FlowPoints& points) {
+  std::vector<double> K(points.size());
+  for (std::size_t k = 0; k < K.size(); ++k) K[k] = fit.control_number(points.I[k], points.J[k]);
+  return K;
+}
+
+MasterCurveFit fit_master_curves(const FlowPoints& pts, Scaling scaling,
+                                 const NllsOptions& options) {
+  const std::string what = std::string("fit of Eqs. 6-7 against ") + scaling_name(scaling);
+  check_flow_points(pts, what);
+  const std::size_t n = pts.size();
+  const std::size_t n_params = scaling == Scaling::K ? 6 : 5;
+  if (2 * n <= n_params)
+    throw FitError(what + ": too few points: " + std::to_string(n) + " points (" +
+                   std::to_string(2 * n) + " values of phi and mu) for " +
+                   std::to_string(n_params) + " parameters");
+
+  // Starting values from the data: alpha by the profile scan, then phi_c, b by linear
+  // regression and mu_c, mu_F, sqrt_K0 by their own scan at that alpha.
+  const double alpha0 = scaling == Scaling::K
+                            ? start_alpha(pts.I, pts.J, pts.phi, pts.phi_err, pts.mu, pts.mu_err)
+                            : 0.0;
+  std::vector<double> x(n);
+  for (std::size_t k = 0; k < n; ++k)
+    x[k] = std::sqrt(control_number(scaling, alpha0, pts.I[k], pts.J[k]));
+  const PhiLawStart phi0 = start_phi_law(x, pts.phi, pts.phi_err);
+  const MuLawStart mu0 = start_mu_law(x, pts.mu, pts.mu_err);
+
+  NllsProblem pb;
+  pb.what = what;
+  pb.names = {"phi_c", "b", "mu_c", "mu_F", "sqrt_K0"};
+  pb.start = {phi0.phi_c, phi0.b, mu0.mu_c, mu0.mu_F, mu0.sqrt_K0};
+  if (scaling == Scaling::K) {
+    pb.names.insert(pb.names.begin(), "alpha");
+    pb.start.insert(pb.start.begin(), alpha0);
+  }
+  pb.y = pts.phi;
+  pb.y.insert(pb.y.end(), pts.mu.begin(), pts.mu.end());
+  pb.sigma = pts.phi_err;
+  pb.sigma.insert(pb.sigma.end(), pts.mu_err.begin(), pts.mu_err.end());
+  pb.model = [&pts, scaling, n](std::span<const double> p, std::span<double> out) {
+    const RheologyConstants c = unpack(scaling, p);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double K = control_number(scaling, c.alpha, pts.I[k], pts.J[k]);
+      // K <= 0 (a trial alpha < -J/I^2) has no meaning: NaN makes GSL reject the step.
+      const bool ok = K > 0.0;
+      out[k] = ok ? phi_of_K(c, K) : std::numeric_limits<double>::quiet_NaN();
+      out[n + k] = ok ? mu_of_K(c, K) : std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+
+  MasterCurveFit result;
+  result.scaling = scaling;
+  result.fit = solve_nlls(pb, options);
+  expect_converged(result.fit);
+  result.constants = unpack(scaling, result.fit.params);
+  return result;
+}
+
+}  // namespace densus::analysis

@@ -1,0 +1,163 @@
+#include "engine/io/parameters.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+#include <variant>
+
+namespace densus {
+
+namespace {
+using Member = std::variant<double RunParams::*, std::int64_t RunParams::*,
+                            std::string RunParams::*>;
+struct Row {
+  ParamInfo info;
+  Member member;
+};
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = {
+      {{"I_over_J", "1", "rescaled pressure sqrt(rho P) d / eta_f; 0 = dry grains"},
+       &RunParams::I_over_J},
+      {{"inertial_number", "1", "I = gamma_dot d sqrt(rho/P), the imposed V/H"},
+       &RunParams::inertial_number},
+      {{"n_grains", "1", "bulk grains, diameters uniform in [0.5, 1.5]"}, &RunParams::n_grains},
+      {{"aspect", "1", "initial gap / period L_x"}, &RunParams::aspect},
+      {{"wall_mass_factor", "1", "top wall mass / mass of its grains"},
+       &RunParams::wall_mass_factor},
+      {{"skin", "d", "neighbour-list skin"}, &RunParams::skin},
+      {{"seed", "1", "random seed of the packing"}, &RunParams::seed},
+      {{"kn", "P", "normal contact stiffness (kt = kn/2)"}, &RunParams::kn},
+      {{"restitution", "1", "e of two mean grains, sets beta_n (beta_t = beta_n/sqrt 2)"},
+       &RunParams::restitution},
+      {{"mu_p", "1", "Coulomb friction between grains"}, &RunParams::mu_p},
+      {{"dt_fraction", "1", "time step / smallest binary contact time"},
+       &RunParams::dt_fraction},
+      {{"profile_every", "steps", "fluid profile re-solved every this many steps"},
+       &RunParams::profile_every},
+      {{"profile_memory", "profiles", "fluid profile used = mean of this many last solves"},
+       &RunParams::profile_memory},
+      {{"n_slabs", "1", "slabs of the fluid grid; 0 = one per mean diameter"},
+       &RunParams::n_slabs},
+      {{"stokes_size_factor", "0/1", "1: drag 3 pi eta d_i; 0: the paper's 3 pi eta"},
+       &RunParams::stokes_size_factor},
+      {{"strain", "1", "sheared strain to run (cap)"}, &RunParams::strain},
+      {{"sample_strain", "1", "strain between two samples of the time series"},
+       &RunParams::sample_strain},
+      {{"output", "path", "result file (HDF5)"}, &RunParams::output},
+  };
+  return table;
+}
+
+const Row& row(const std::string& key) {
+  for (const Row& r : rows())
+    if (r.info.key == key) return r;
+  throw std::invalid_argument("unknown parameter '" + key + "' (did you mean '" +
+                              nearest_key(key) + "'?)");
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> d(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = d[0];
+    d[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+      diag = up;
+    }
+  }
+  return d[b.size()];
+}
+
+template <class T>
+T parse_number(const std::string& key, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end)
+    throw std::invalid_argument("parameter '" + key + "': '" + text + "' is not a valid " +
+                                (std::is_same_v<T, double> ? "number" : "integer"));
+  return value;
+}
+}  // namespace
+
+const std::vector<ParamInfo>& param_table() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> v;
+    for (const Row& r : rows()) v.push_back(r.info);
+    return v;
+  }();
+  return infos;
+}
+
+std::string nearest_key(const std::string& key) {
+  const Row* best = &rows().front();
+  for (const Row& r : rows())
+    if (edit_distance(key, r.info.key) < edit_distance(key, best->info.key)) best = &r;
+  return best->info.key;
+}
+
+void set_param(RunParams& p, const std::string& key, const std::string& value) {
+  std::visit(
+      [&](auto member) {
+        using T = std::remove_cvref_t<decltype(p.*member)>;
+        if constexpr (std::is_same_v<T, std::string>)
+          p.*member = value;
+        else
+          p.*member = parse_number<T>(key, value);
+      },
+      row(key).member);
+}
+
+std::string get_param(const RunParams& p, const std::string& key) {
+  return std::visit(
+      [&](auto member) -> std::string {
+        using T = std::remove_cvref_t<decltype(p.*member)>;
+        if constexpr (std::is_same_v<T, std::string>)
+          return p.*member;
+        else {
+          char buf[64];
+          auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, p.*member);
+          return std::string(buf, ptr);
+        }
+      },
+      row(key).member);
+}
+
+void validate(const RunParams& p) {
+  auto require = [](bool ok, const std::string& key, const std::string& what) {
+    if (!ok) throw std::invalid_argument("parameter '" + key + "': " + what);
+  };
+  require(std::isfinite(p.I_over_J) && p.I_over_J >= 0.0, "I_over_J",
+          "must be >= 0 (0 = dry)");
+  require(p.inertial_number > 0.0 && p.inertial_number < 10.0, "inertial_number",
+          "must lie in (0, 10)");
+  require(p.n_grains >= 16, "n_grains", "must be >= 16");
+  require(p.aspect > 0.0, "aspect", "must be > 0");
+  require(p.wall_mass_factor > 0.0, "wall_mass_factor", "must be > 0");
+  require(p.skin > 0.0 && p.skin < 1.0, "skin", "must lie in (0, 1)");
+  require(p.kn > 0.0, "kn", "must be > 0");
+  require(p.restitution > 0.0 && p.restitution <= 1.0, "restitution", "must lie in (0, 1]");
+  require(p.mu_p >= 0.0, "mu_p", "must be >= 0");
+  require(p.dt_fraction > 0.0 && p.dt_fraction <= 0.2, "dt_fraction",
+          "must lie in (0, 0.2]: Verlet is unstable beyond 0.64 t_c, inaccurate beyond 0.2");
+  require(p.profile_every >= 1, "profile_every", "must be >= 1");
+  require(p.profile_memory >= 1, "profile_memory", "must be >= 1");
+  require(p.n_slabs >= 0, "n_slabs", "must be >= 0");
+  require(p.stokes_size_factor == 0 || p.stokes_size_factor == 1, "stokes_size_factor",
+          "must be 0 or 1");
+  require(p.strain > 0.0, "strain", "must be > 0");
+  require(p.sample_strain > 0.0 && p.sample_strain <= p.strain, "sample_strain",
+          "must lie in (0, strain]");
+  require(!p.output.empty(), "output", "must not be empty");
+}
+
+ControlNumbers control_numbers(const RunParams& p) {
+  return {p.I_over_J > 0.0 ? 1.0 / p.I_over_J : 0.0, p.inertial_number};
+}
+
+}  // namespace densus

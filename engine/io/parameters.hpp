@@ -1,0 +1,62 @@
+#pragma once
+// The parameters of one run (one campaign point), declared once in a table that serves to
+// parse, validate, record in the result file and document them. Units: rho = P = d = 1
+// (engine/units.hpp). A point is given by the paper's control numbers I/J and I; the
+// fluid viscosity and the shear rate follow (control_numbers()).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace densus {
+
+struct RunParams {
+  // The point, in the paper's numbers.
+  double I_over_J = 0.0;        ///< sqrt(rho P) d / eta_f; 0 means dry (eta_f = 0)
+  double inertial_number = 0.1;  ///< I = gamma_dot d sqrt(rho/P)
+  // The cell.
+  std::int64_t n_grains = 1000;
+  double aspect = 1.0;
+  double wall_mass_factor = 1.0;
+  double skin = 0.15;
+  std::int64_t seed = 1;
+  // The contacts.
+  double kn = 1.0e4;
+  double restitution = 0.9;
+  double mu_p = 0.4;
+  double dt_fraction = 0.02;
+  // The fluid.
+  std::int64_t profile_every = 200;
+  std::int64_t profile_memory = 10000;
+  std::int64_t n_slabs = 0;
+  std::int64_t stokes_size_factor = 0;
+  // The protocol.
+  double strain = 2.0;
+  double sample_strain = 0.01;
+  std::string output = "results/run.h5";
+};
+
+/// One row of the parameter table.
+struct ParamInfo {
+  std::string key, unit, doc;
+};
+
+/// The table: every key with its unit and meaning.
+const std::vector<ParamInfo>& param_table();
+/// Sets key to value (parsed from text); throws with the key and a suggestion if unknown.
+void set_param(RunParams& p, const std::string& key, const std::string& value);
+/// The value of key as text (for the result file).
+std::string get_param(const RunParams& p, const std::string& key);
+/// Checks ranges; throws std::invalid_argument naming the key.
+void validate(const RunParams& p);
+/// The nearest valid key (edit distance), for error messages.
+std::string nearest_key(const std::string& key);
+
+/// Physical inputs that follow from the control numbers (PHYSICS-NOTES "Units").
+struct ControlNumbers {
+  double viscosity;   ///< eta_f = 1 / (I/J), 0 when dry
+  double shear_rate;  ///< gamma_dot = I
+};
+ControlNumbers control_numbers(const RunParams& p);
+
+}  // namespace densus

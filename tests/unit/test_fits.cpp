@@ -1,0 +1,380 @@
+// Unit tests of the analysis stage on synthetic data made from known constants plus Gaussian
+// noise with stated errors (fixed seeds). The constants are our own choice, not the paper's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include "analysis/collapse.hpp"
+#include "analysis/curves.hpp"
+#include "analysis/dissipation_fit.hpp"
+#include "analysis/divergence_fit.hpp"
+#include "analysis/flow_points.hpp"
+#include "analysis/global_fit.hpp"
+#include "analysis/mu_of_phi_fit.hpp"
+#include "analysis/results_tables.hpp"
+#include "analysis/rheology.hpp"
+#include "analysis/table.hpp"
+#include "engine/rng.hpp"
+
+namespace da = densus::analysis;
+
+namespace {
+
+const da::RheologyConstants truth{0.8, 0.80, 0.35, 0.30, 0.9, 0.25};
+const std::vector<double> families_I_over_J = {1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3};
+
+/// Standard normal deviate by Box-Muller from the engine's seeded stream.
+double gaussian(densus::Rng& rng) {
+  const double u1 = 1.0 - rng.uniform(), u2 = rng.uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+/// phi and mu of a point of family f at (I, J), without noise.
+using Law = std::function<std::pair<double, double>(std::size_t f, double I, double J)>;
+
+Law collapsing_law(const da::RheologyConstants& c) {
+  return [c](std::size_t, double I, double J) {
+    const double K = da::K_number(c.alpha, I, J);
+    return std::pair{da::phi_of_K(c, K), da::mu_of_K(c, K)};
+  };
+}
+
+/// No collapse: each family has its own alpha and its own phi_c, so phi and mu depend on I and
+/// J separately and differently per family.
+Law non_collapsing_law(const da::RheologyConstants& c) {
+  return [c](std::size_t f, double I, double J) {
+    da::RheologyConstants cf = c;
+    cf.alpha = c.alpha * std::pow(4.0, static_cast<double>(f) - 2.5);
+    cf.phi_c = c.phi_c + 0.004 * (f % 2 ? 1.0 : -1.0);
+    const double K = da::K_number(cf.alpha, I, J);
+    return std::pair{da::phi_of_K(cf, K), da::mu_of_K(cf, K)};
+  };
+}
+
+/// Families of I/J from 1e-2 to 1e3, I from 10^-3.5 to 10^-0.5 in steps of 1/8 decade, kept
+/// where K <= 0.25 (phi stays in the dense range). Errors grow with K as in sheared runs; the
+/// noise is `noise_factor` times the stated errors.
+da::FlowPoints make_points(const Law& law, std::uint64_t seed, double alpha_for_range = 0.8,
+                           double noise_factor = 1.0) {
+  densus::Rng rng(seed);
+  da::FlowPoints p;
+  for (std::size_t f = 0; f < families_I_over_J.size(); ++f) {
+    for (int step = 0; step <= 24; ++step) {
+      const double I = std::pow(10.0, -3.5 + step / 8.0);
+      const double J = I / families_I_over_J[f];
+      const double K = da::K_number(alpha_for_range, I, J);
+      if (K > 0.25) continue;
+      const auto [phi, mu] = law(f, I, J);
+      const double phi_err = 0.0008 + 0.002 * std::sqrt(K);
+      const double mu_err = 0.004 + 0.01 * std::sqrt(K);
+      p.I_over_J.push_back(families_I_over_J[f]);
+      p.I.push_back(I);
+      p.J.push_back(J);
+      p.phi.push_back(phi + noise_factor * phi_err * gaussian(rng));
+      p.phi_err.push_back(phi_err);
+      p.mu.push_back(mu + noise_factor * mu_err * gaussian(rng));
+      p.mu_err.push_back(mu_err);
+    }
+  }
+  return p;
+}
+
+double truth_of(const std::string& name) {
+  if (name == "alpha") return truth.alpha;
+  if (name == "phi_c") return truth.phi_c;
+  if (name == "b") return truth.b;
+  if (name == "mu_c") return truth.mu_c;
+  if (name == "mu_F") return truth.mu_F;
+  return truth.sqrt_K0;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+da::Table parse(const std::string& text) {
+  std::istringstream in(text);
+  return da::Table::parse(in, "points.tsv");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- global fit, Eqs. 6-7
+
+TEST(GlobalFit, RecoversKnownConstantsWithinThreeStandardErrors) {
+  const da::FlowPoints p = make_points(collapsing_law(truth), 1);
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  EXPECT_TRUE(g.fit.converged);
+  for (const auto& name : da::rheology_constant_names()) {
+    const double value = g.fit.value(name), err = g.fit.stderr_of(name);
+    EXPECT_GT(err, 0.0) << name;
+    EXPECT_LT(std::abs(value - truth_of(name)), 3.0 * err)
+        << name << " = " << value << " +- " << err << ", truth " << truth_of(name);
+  }
+  EXPECT_NEAR(g.fit.chi2_red, 1.0, 4.0 * std::sqrt(2.0 / static_cast<double>(g.fit.dof)));
+}
+
+/// rms over seeds and the six constants of (fit - truth)/stderr.
+double pull_rms(std::uint64_t first_seed, int realisations, double noise_factor) {
+  double sum_sq = 0.0;
+  std::size_t count = 0;
+  for (std::uint64_t seed = first_seed; seed < first_seed + realisations; ++seed) {
+    const da::MasterCurveFit g =
+        da::fit_master_curves(make_points(collapsing_law(truth), seed, 0.8, noise_factor));
+    for (const auto& name : da::rheology_constant_names()) {
+      const double pull = (g.fit.value(name) - truth_of(name)) / g.fit.stderr_of(name);
+      sum_sq += pull * pull;
+      ++count;
+    }
+  }
+  return std::sqrt(sum_sq / static_cast<double>(count));
+}
+
+TEST(GlobalFit, StandardErrorsMatchTheScatterOverNoiseRealisations) {
+  const double rms = pull_rms(100, 20, 1.0);
+  EXPECT_GT(rms, 0.6);
+  EXPECT_LT(rms, 1.6);
+}
+
+TEST(GlobalFit, UnderstatedErrorsAreInflatedByTheReducedChi2) {
+  // Noise twice the stated errors: chi2_red ~ 4 and the covariance scaled by it keeps the
+  // pulls near 1 (unscaled, they would be near 2).
+  const double rms = pull_rms(200, 10, 2.0);
+  EXPECT_GT(rms, 0.6);
+  EXPECT_LT(rms, 1.6);
+}
+
+TEST(GlobalFit, StartingValuesComeFromTheDataForOtherConstants) {
+  // A quite different rheology must be found from the same starting-value strategy.
+  const da::RheologyConstants other{3.0, 0.70, 0.6, 0.10, 0.5, 0.05};
+  const da::MasterCurveFit g = da::fit_master_curves(make_points(collapsing_law(other), 7, 3.0));
+  EXPECT_LT(std::abs(g.constants.alpha - other.alpha), 3.0 * g.fit.stderr_of("alpha"));
+  EXPECT_LT(std::abs(g.constants.phi_c - other.phi_c), 3.0 * g.fit.stderr_of("phi_c"));
+  EXPECT_LT(std::abs(g.constants.sqrt_K0 - other.sqrt_K0), 3.0 * g.fit.stderr_of("sqrt_K0"));
+}
+
+// ---------------------------------------------------------------- collapse test
+
+TEST(Collapse, PassesForCollapsingData) {
+  const da::FlowPoints p = make_points(collapsing_law(truth), 2);
+  const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
+  EXPECT_TRUE(r.pass) << r.verdict;
+  EXPECT_LT(r.chi2_red_K, 0.1 * r.chi2_red_J);
+  EXPECT_LT(r.chi2_red_K, 0.1 * r.chi2_red_I);
+  EXPECT_GT(r.spread_dof, 10u);
+  EXPECT_EQ(r.families.size(), families_I_over_J.size());
+}
+
+TEST(Collapse, FailsForDataWithoutCollapse) {
+  const da::FlowPoints p = make_points(non_collapsing_law(truth), 3);
+  const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
+  EXPECT_FALSE(r.pass) << r.verdict;
+  EXPECT_GT(r.spread_chi2_red, r.criterion.max_spread_chi2_red) << r.verdict;
+}
+
+TEST(Collapse, FailsForSmallFamilyOffsets) {
+  // Families whose phi_c differ by +-0.002 (a few phi errors) at the same alpha.
+  const Law offsets = [](std::size_t f, double I, double J) {
+    da::RheologyConstants c = truth;
+    c.phi_c += f % 2 ? 0.002 : -0.002;
+    const double K = da::K_number(c.alpha, I, J);
+    return std::pair{da::phi_of_K(c, K), da::mu_of_K(c, K)};
+  };
+  const da::FlowPoints p = make_points(offsets, 14);
+  const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
+  EXPECT_FALSE(r.pass) << r.verdict;
+  EXPECT_GT(r.spread_chi2_red, r.criterion.max_spread_chi2_red) << r.verdict;
+}
+
+// ---------------------------------------------------------------- Eq. 8, Fig. 3c, Fig. 1
+
+TEST(MuOfPhi, DirectFitAgreesWithTheConstants) {
+  // phi_c is held at the global fit's value: Eq. 8 alone determines only 3 of its 4 constants.
+  const da::FlowPoints p = make_points(collapsing_law(truth), 4);
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  const da::MuOfPhiFit d = da::fit_mu_of_phi(p, g.constants);
+  const auto within = [&](const char* name, double expected) {
+    EXPECT_LT(std::abs(d.fit.value(name) - expected), 3.0 * d.fit.stderr_of(name))
+        << name << " = " << d.fit.value(name) << " +- " << d.fit.stderr_of(name);
+  };
+  within("mu_c", truth.mu_c);
+  within("mu_F", truth.mu_F);
+  within("b_sqrt_K0", truth.b * truth.sqrt_K0);
+  EXPECT_LT(d.fit.chi2_red, 1.5);
+}
+
+TEST(Divergence, FpDivergesWithExponentTwoAndPrefactorBSquared) {
+  const da::FlowPoints p = make_points(collapsing_law(truth), 5);
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  const da::DivergenceFit f =
+      da::fit_divergence(p, g.constants.alpha, da::StressFunction::f_p, g.constants.phi_c, false);
+  // Eq. 6 gives f_p = 1/K = b^2 (phi_c - phi)^-2.
+  EXPECT_LT(std::abs(f.n - 2.0), 3.0 * f.n_err) << f.n << " +- " << f.n_err;
+  EXPECT_LT(std::abs(f.A - truth.b * truth.b), 3.0 * f.A_err) << f.A << " +- " << f.A_err;
+  const da::DivergenceFit free =
+      da::fit_divergence(p, g.constants.alpha, da::StressFunction::f_p, g.constants.phi_c, true);
+  EXPECT_LT(std::abs(free.phi_c - truth.phi_c), 3.0 * free.phi_c_err);
+  EXPECT_LT(std::abs(free.n - 2.0), 3.0 * free.n_err);
+}
+
+TEST(Divergence, FtauDivergesMoreSlowlyAwayFromJamming) {
+  // f_tau = mu(K)/K: mu grows with K, so the effective exponent over the range is below 2.
+  const da::FlowPoints p = make_points(collapsing_law(truth), 6);
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  const da::DivergenceFit f =
+      da::fit_divergence(p, g.constants.alpha, da::StressFunction::f_tau, g.constants.phi_c, false);
+  EXPECT_GT(f.n, 1.0);
+  EXPECT_LT(f.n, 2.0);
+}
+
+TEST(Dissipation, FractionFitRecoversCoefficientAndAlpha) {
+  // Points at fixed phi (K = K_star) over I/J from 1e-2 to 1e3: alpha I^2 + I/(I/J) = K_star.
+  const double K_star = 0.01, c = 0.7;
+  densus::Rng rng(8);
+  std::vector<double> I, J, frac, err;
+  for (int k = 0; k <= 20; ++k) {
+    const double r = std::pow(10.0, -2.0 + 0.25 * k);
+    const double i =
+        (-1.0 / r + std::sqrt(1.0 / (r * r) + 4.0 * truth.alpha * K_star)) / (2.0 * truth.alpha);
+    I.push_back(i);
+    J.push_back(i / r);
+    err.push_back(0.01);
+    frac.push_back(c * da::viscous_share(truth.alpha, i, i / r) + 0.01 * gaussian(rng));
+  }
+  const auto fixed = da::fit_dissipation_fraction("Gamma_dA", I, J, frac, err, truth.alpha, false);
+  EXPECT_LT(std::abs(fixed.c - c), 3.0 * fixed.c_err);
+  const auto free = da::fit_dissipation_fraction("Gamma_dA", I, J, frac, err, 0.0, true);
+  EXPECT_LT(std::abs(free.c - c), 3.0 * free.c_err);
+  EXPECT_LT(std::abs(free.alpha - truth.alpha), 3.0 * free.alpha_err);
+}
+
+// ---------------------------------------------------------------- robustness
+
+TEST(Robustness, TooFewPointsIsAnError) {
+  da::FlowPoints p = make_points(collapsing_law(truth), 9);
+  for (auto* v : {&p.I_over_J, &p.I, &p.J, &p.phi, &p.phi_err, &p.mu, &p.mu_err}) v->resize(3);
+  const std::string msg = message_of([&] { da::fit_master_curves(p); });
+  EXPECT_NE(msg.find("too few points"), std::string::npos) << msg;
+}
+
+TEST(Robustness, NonFiniteInputIsAnError) {
+  da::FlowPoints p = make_points(collapsing_law(truth), 10);
+  p.mu[5] = std::nan("");
+  const std::string msg = message_of([&] { da::fit_master_curves(p); });
+  EXPECT_NE(msg.find("point 5: mu is not finite"), std::string::npos) << msg;
+  p.mu[5] = 0.5;
+  p.phi_err[2] = 0.0;
+  EXPECT_NE(message_of([&] { da::fit_master_curves(p); }).find("phi_err"), std::string::npos);
+}
+
+TEST(Robustness, NonConvergenceIsAnError) {
+  da::NllsOptions one_step;
+  one_step.max_iterations = 1;
+  const da::FlowPoints p = make_points(collapsing_law(truth), 11);
+  const std::string msg = message_of([&] { da::fit_master_curves(p, da::Scaling::K, one_step); });
+  EXPECT_NE(msg.find("did not converge"), std::string::npos) << msg;
+}
+
+TEST(Robustness, UndeterminedParameterIsAnError) {
+  // All points at one Stokes number: c and alpha of Fig. 1's law cannot be told apart.
+  const std::vector<double> I = {0.01, 0.02, 0.04, 0.08}, J = {0.001, 0.004, 0.016, 0.064};
+  const std::vector<double> f = {0.5, 0.51, 0.49, 0.5}, e = {0.01, 0.01, 0.01, 0.01};
+  const std::string msg =
+      message_of([&] { da::fit_dissipation_fraction("Gamma_dA", I, J, f, e, 0.0, true); });
+  EXPECT_NE(msg.find("not determined"), std::string::npos) << msg;
+}
+
+// ---------------------------------------------------------------- TSV tables
+
+TEST(Table, ReadsNamedColumnsAndSkipsComments) {
+  const da::Table t =
+      parse("# written by a test\nI\tJ\tfamily\n\n0.1\t1e-3\ta\n# note\n+2\t-3\tb\n");
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(t.numeric_column("J"), (std::vector<double>{1e-3, -3.0}));
+  EXPECT_EQ(t.cell(1, "family"), "b");
+  EXPECT_EQ(t.line_of_row(1), 6u);
+}
+
+TEST(Table, ErrorsNameFileLineAndColumn) {
+  const std::string header = "I_over_J\tI\tJ\tphi\tphi_err\tmu\tmu_err\n";
+  const std::string row = "1\t0.01\t0.01\t0.7\t0.001\t0.4\t0.01\n";
+  EXPECT_NE(message_of([&] {
+              parse(header + row + "1\t0.02\t0.02\tabc\t0.001\t0.4\t0.01\n").numeric_column("phi");
+            }).find("points.tsv:3: column 'phi' (field 4): 'abc' is not a number"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              parse(header + row + "1\t0.02\t0.02\t0.7\t0.001\tnan\t0.01\n").numeric_column("mu");
+            }).find("points.tsv:3: column 'mu' (field 6): 'nan' is not finite"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              parse(header + row + "1\t0.02\n");
+            }).find("points.tsv:3: 2 fields, but the header (line 1) has 7 columns"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] {
+              parse("I\tJ\n1\t2\n").numeric_column("mu_err");
+            }).find("points.tsv:1: missing column 'mu_err'"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { parse("I J\n1 2\n"); }).find("no tab"), std::string::npos);
+}
+
+TEST(Table, PointsFileRoundTripAndSignChecks) {
+  const auto dir = std::filesystem::temp_directory_path() / "densus_test_fits";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "points.tsv").string();
+  const da::FlowPoints p = make_points(collapsing_law(truth), 12);
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    rows.push_back({da::format_number(p.I_over_J[k]), da::format_number(p.I[k]),
+                    da::format_number(p.J[k]), "0.123", da::format_number(p.phi[k]),
+                    da::format_number(p.phi_err[k]), da::format_number(p.mu[k]),
+                    da::format_number(p.mu_err[k])});
+  da::write_table(path, {"synthetic"},
+                  {"I_over_J", "I", "J", "K", "phi", "phi_err", "mu", "mu_err"}, rows);
+  const da::FlowPoints q = da::read_flow_points(path);
+  EXPECT_EQ(q.phi, p.phi);  // shortest round-trip formatting is exact
+  EXPECT_EQ(q.J, p.J);
+
+  rows[4][5] = "-0.001";  // phi_err of the 5th row, file line 2 + 5 = 7
+  da::write_table(path, {"synthetic"},
+                  {"I_over_J", "I", "J", "K", "phi", "phi_err", "mu", "mu_err"}, rows);
+  const std::string msg = message_of([&] { da::read_flow_points(path); });
+  EXPECT_NE(msg.find("points.tsv:7: column 'phi_err'"), std::string::npos) << msg;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Table, ConstantsTableHasTheSixNamedRows) {
+  const da::FlowPoints p = make_points(collapsing_law(truth), 13);
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  const auto dir = std::filesystem::temp_directory_path() / "densus_test_constants";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "constants.tsv").string();
+  da::write_named_values(path, {"test"}, da::constants_rows(g));
+  const da::Table t = da::Table::read(path);
+  const std::vector<double> values = t.numeric_column("value");
+  const std::vector<double> errors = t.numeric_column("stderr");
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(t.cell(i, "name"), da::rheology_constant_names()[i]);
+    EXPECT_EQ(values[i], g.fit.params[i]);
+    EXPECT_EQ(errors[i], g.fit.stderrs[i]);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Families, GroupedByIOverJWithinTolerance) {
+  const auto fams = da::group_families({10.0, 0.1, 10.000001, 0.1, 1.0});
+  ASSERT_EQ(fams.size(), 3u);
+  EXPECT_EQ(fams[0].rows, (std::vector<std::size_t>{1, 3}));
+  EXPECT_EQ(fams[2].rows, (std::vector<std::size_t>{0, 2}));
+}
