@@ -88,7 +88,9 @@ std::string absolute(const std::string& path) {
   const auto first = path.find_first_not_of('/');
   if (first == std::string::npos) return "/";
   const auto last = path.find_last_not_of('/');
-  return "/" + path.substr(first, last - first + 1);
+  std::string out = "/";  // append, not "/" + substr: GCC 12 warns falsely (-Wrestrict)
+  out.append(path, first, last - first + 1);
+  return out;
 }
 
 Where object_at(const std::string& file, const std::string& path) {
