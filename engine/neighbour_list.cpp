@@ -98,6 +98,17 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   ++builds_;
 }
 
+void NeighbourList::restore(std::vector<std::uint32_t> first_, std::vector<std::uint32_t> second_,
+                            std::vector<double> history_, std::vector<double> x_built,
+                            std::vector<double> y_built, std::size_t builds) {
+  first = std::move(first_);
+  second = std::move(second_);
+  history = std::move(history_);
+  x_built_ = std::move(x_built);
+  y_built_ = std::move(y_built);
+  builds_ = builds;
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
                                                                        const Box& box,
                                                                        double skin) {

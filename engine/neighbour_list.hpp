@@ -23,6 +23,13 @@ class NeighbourList {
   bool needs_rebuild(const Particles& p, const Box& box) const;
 
   double skin() const { return skin_; }
+  /// Positions at the last build (for checkpoints: the rebuild schedule is part of the state).
+  const std::vector<double>& x_built() const { return x_built_; }
+  const std::vector<double>& y_built() const { return y_built_; }
+  /// Restores a list saved by a checkpoint, exactly.
+  void restore(std::vector<std::uint32_t> first_, std::vector<std::uint32_t> second_,
+               std::vector<double> history_, std::vector<double> x_built,
+               std::vector<double> y_built, std::size_t builds);
   std::size_t size() const { return first.size(); }
   std::size_t builds() const { return builds_; }
 

@@ -7,50 +7,91 @@
 #include <sstream>
 
 #include "engine/contact_forces.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/io/h5.hpp"
-#include "engine/observers/block_average.hpp"
+#include "engine/observers/steady_state.hpp"
 #include "engine/preparation.hpp"
 
 namespace densus {
 
 namespace {
 constexpr std::int64_t schema_version = 1;
+using Clock = std::chrono::steady_clock;
+
+std::string stem(const std::string& output) {
+  const std::string ext = ".h5";
+  return output.size() > ext.size() && output.ends_with(ext)
+             ? output.substr(0, output.size() - ext.size())
+             : output;
+}
+
+std::map<std::string, std::string> parameter_text(const RunParams& p) {
+  std::map<std::string, std::string> m;
+  for (const ParamInfo& info : param_table()) m[info.key] = get_param(p, info.key);
+  return m;
+}
+
+/// Parameters that change the trajectory; a checkpoint is reused only if these match.
+bool same_trajectory(const std::map<std::string, std::string>& a,
+                     const std::map<std::string, std::string>& b) {
+  for (const auto& [key, value] : a) {
+    if (key == "checkpoint_seconds" || key == "output") continue;
+    auto it = b.find(key);
+    if (it == b.end() || it->second != value) return false;
+  }
+  return true;
+}
+
+void make_parent_dir(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+}
 
 /// Stops the run with a clear message when a value stops being finite or overlaps explode.
-void guard(const Scene& s, const ContactForces& c) {
-  const Particles& p = s.particles;
-  for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
-    if (!std::isfinite(p.x[i] + p.y[i] + p.vx[i] + p.vy[i] + p.omega[i])) {
-      std::ostringstream m;
-      m << "step " << s.step << ": grain " << i << " has a non-finite state (cause: forces "
-        << "of the enabled terms; check dt_fraction and the stiff terms)";
-      throw UnstableRun(m.str());
-    }
-  if (c.max_relative_overlap > 0.2) {
+void guard(const RunParams& p, const Scene& s, const ContactForces& c) {
+  auto fail = [&](const std::string& what) {
     std::ostringstream m;
-    m << "step " << s.step << ": overlap of " << c.max_relative_overlap
-      << " of a diameter (cause: contact term; dt too large or kn too small for P)";
+    m << "point " << p.output << ", step " << s.step << " (strain " << s.strain << "): " << what;
     throw UnstableRun(m.str());
-  }
-  if (!std::isfinite(s.walls.top.y) || s.walls.gap() <= 0.0) {
-    std::ostringstream m;
-    m << "step " << s.step << ": the pressure control ran away (gap " << s.walls.gap() << ")";
-    throw UnstableRun(m.str());
+  };
+  const Particles& g = s.particles;
+  for (std::size_t i = g.bulk_begin; i < g.bulk_end; ++i)
+    if (!std::isfinite(g.x[i] + g.y[i] + g.vx[i] + g.vy[i] + g.omega[i]))
+      fail("grain " + std::to_string(i) +
+           " has a non-finite state (cause: the forces of the enabled terms; check "
+           "dt_fraction against the stiffest term)");
+  if (c.max_relative_overlap > 0.2)
+    fail("overlap of " + std::to_string(c.max_relative_overlap) +
+         " of a diameter (cause: contacts; dt too large or kn too small for P)");
+  if (!std::isfinite(s.walls.top.y) || s.walls.gap() <= 0.0)
+    fail("the pressure control ran away (gap " + std::to_string(s.walls.gap()) + ")");
+}
+
+void write_summary(H5Writer& h5, const Summary& summary, const std::string& status) {
+  h5.attr("summary", "status", status);
+  h5.attr("summary", "first_sample", static_cast<std::int64_t>(summary.first_sample));
+  h5.attr("summary", "steady", static_cast<std::int64_t>(summary.steady));
+  for (const auto& [name, b] : summary.values) {
+    const std::string g = "summary/" + name;
+    h5.attr(g, "mean", b.mean);
+    h5.attr(g, "stderr", b.std_error);
+    h5.attr(g, "n_blocks", static_cast<std::int64_t>(b.n_blocks));
+    h5.attr(g, "converged", static_cast<std::int64_t>(b.converged));
+    h5.attr(g, "tau_int", b.tau_int);
   }
 }
 
 void write_result(const RunParams& p, const std::string& campaign_text, const Scene& s,
-                  const LudingParams& c, const RunReport& r) {
-  const std::filesystem::path dir = std::filesystem::path(p.output).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+                  const LudingParams& c, const RunReport& r, const Summary& summary) {
+  make_parent_dir(p.output);
   H5Writer h5(p.output);
   h5.attr("/", "schema_version", schema_version);
   h5.attr("/", "git_version", std::string(DENSUS_GIT_VERSION));
   h5.attr("/", "build_flags", std::string(DENSUS_BUILD_FLAGS));
   h5.attr("/", "campaign_text", campaign_text);
   h5.attr("/", "complete", std::int64_t{1});
-  for (const ParamInfo& info : param_table())
-    h5.attr("/parameters", info.key, get_param(p, info.key));
+  h5.attr("/", "started_from", r.started_from);
+  for (const auto& [key, value] : parameter_text(p)) h5.attr("/parameters", key, value);
   const ControlNumbers cn = control_numbers(p);
   h5.attr("/resolved", "viscosity", cn.viscosity);
   h5.attr("/resolved", "shear_rate", cn.shear_rate);
@@ -66,54 +107,130 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
     h5.dataset("timeseries/" + name, values);
     h5.attr("timeseries/" + name, "doc", TimeSeries::docs().at(name));
   }
+  write_summary(h5, summary, r.status);
   h5.commit();
 }
-}  // namespace
 
-RunReport run_point(const RunParams& p, const std::string& campaign_text,
-                    const std::function<void(double, double)>& progress) {
-  validate(p);
-  const auto start = std::chrono::steady_clock::now();
+struct Engine {
+  Scene scene;
+  StepPipeline pipeline;
+  LudingParams contact;
+};
+
+Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string, double>& loop) {
+  Engine e;
+  e.contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
+  e.pipeline.add(std::make_unique<ContactForces>(e.contact));
+  const double shear_rate = control_numbers(p).shear_rate;
+  const auto params = parameter_text(p);
+  const std::string ckpt = checkpoint_path(p);
+  if (std::filesystem::exists(ckpt)) {
+    Checkpoint c = read_checkpoint(ckpt);
+    if (same_trajectory(params, c.parameters)) {
+      e.scene = std::move(c.scene);
+      report.series.restore(std::move(c.series));
+      loop = std::move(c.protocol);
+      report.started_from = "checkpoint";
+      return e;
+    }
+    std::filesystem::remove(ckpt);  // stale: another parameter set wrote it
+  }
   CellParams cell;
   cell.n_grains = static_cast<std::size_t>(p.n_grains);
   cell.aspect = p.aspect;
   cell.wall_mass_factor = p.wall_mass_factor;
   cell.skin = p.skin;
   cell.seed = static_cast<std::uint64_t>(p.seed);
-  LudingParams contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
+  if (!p.start_from.empty()) {
+    Checkpoint c = read_checkpoint(p.start_from);
+    if (c.scene.particles.bulk_end - c.scene.particles.bulk_begin != cell.n_grains)
+      throw std::invalid_argument("start_from '" + p.start_from + "' has " +
+                                  std::to_string(c.scene.particles.bulk_end -
+                                                 c.scene.particles.bulk_begin) +
+                                  " grains, this point wants " + std::to_string(cell.n_grains));
+    e.scene = std::move(c.scene);
+    report.started_from = p.start_from;
+  } else {
+    e.scene = make_shear_cell(cell);
+    report.started_from = "fresh";
+  }
+  e.scene.dt = contact_limited_dt(e.contact, cell.d_min, p.dt_fraction);
+  if (p.start_from.empty()) compress_to_jammed(e.scene, e.pipeline, CompressParams{});
+  // A continued point resets its grains to the new affine profile: otherwise the mean flow
+  // takes > 100 strains to follow the new wall speed (PHYSICS-NOTES, pitfalls).
+  start_shear(e.scene, e.pipeline, shear_rate);
+  loop["strain0"] = e.scene.strain;
+  loop["step0"] = static_cast<double>(e.scene.step);
+  loop["next_sample"] = e.scene.strain + p.sample_strain;
+  loop["next_check"] = e.scene.strain + p.check_strain;
+  loop["wall_seconds"] = 0.0;
+  return e;
+}
+}  // namespace
 
-  Scene s = make_shear_cell(cell);
-  s.dt = contact_limited_dt(contact, cell.d_min, p.dt_fraction);
-  StepPipeline pipeline;
-  pipeline.add(std::make_unique<ContactForces>(contact));
-  const ContactForces& contacts = *pipeline.find<ContactForces>();
-  compress_to_jammed(s, pipeline, CompressParams{});
+std::string checkpoint_path(const RunParams& p) { return stem(p.output) + ".ckpt.h5"; }
+std::string state_path(const RunParams& p) { return stem(p.output) + ".state.h5"; }
 
-  const ControlNumbers cn = control_numbers(p);
-  start_shear(s, pipeline, cn.shear_rate);
+RunReport run_point(const RunParams& p, const std::string& campaign_text,
+                    const RunHooks& hooks) {
+  validate(p);
+  const auto start = Clock::now();
   RunReport report;
-  const auto shear_start = std::chrono::steady_clock::now();
-  const double strain0 = s.strain;
-  const std::int64_t step0 = s.step;
-  double next_sample = strain0 + p.sample_strain;
-  while (s.strain - strain0 < p.strain) {
-    advance(s, pipeline);
+  std::map<std::string, double> loop;
+  Engine e = build_engine(p, report, loop);
+  Scene& s = e.scene;
+  const ContactForces& contacts = *e.pipeline.find<ContactForces>();
+  const std::vector<std::string> stop_names = {"mu_wall", "phi_cell"};
+  const std::map<std::string, double> targets = {{"mu_wall", p.target_mu_err},
+                                                 {"phi_cell", p.target_phi_err}};
+  const auto params = parameter_text(p);
+  make_parent_dir(p.output);
+
+  const double wall_before = loop["wall_seconds"];
+  const std::int64_t step_start = s.step;
+  auto last_checkpoint = Clock::now();
+  const auto shear_start = Clock::now();
+  report.status = "strain_cap";
+  while (s.strain - loop["strain0"] < p.strain) {
+    advance(s, e.pipeline);
     report.series.accumulate(s, contacts);
-    if (s.strain >= next_sample) {
-      guard(s, contacts);
-      report.series.sample(s);
-      next_sample += p.sample_strain;
-      if (progress) progress(s.strain - strain0, p.strain);
+    if (s.strain < loop["next_sample"]) continue;
+    guard(p, s, contacts);
+    report.series.sample(s);
+    loop["next_sample"] += p.sample_strain;
+    if (hooks.progress) hooks.progress(s.strain - loop["strain0"], p.strain);
+    if (s.strain >= loop["next_check"]) {
+      loop["next_check"] += p.check_strain;
+      if (targets_reached(summarise(report.series.columns(), stop_names), targets)) {
+        report.status = "converged";
+        break;
+      }
+    }
+    const bool stop = hooks.should_stop && hooks.should_stop();
+    if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
+                    p.checkpoint_seconds) {
+      loop["wall_seconds"] =
+          wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+      write_checkpoint(checkpoint_path(p), s, report.series.columns(), loop, params);
+      last_checkpoint = Clock::now();
+      if (stop) {
+        report.status = "interrupted";
+        return report;
+      }
     }
   }
-  report.steps = s.step - step0;
+  const auto end = Clock::now();
+  report.steps = s.step - static_cast<std::int64_t>(loop["step0"]);
   report.dt = s.dt;
   report.lx = s.box.lx;
-  const auto end = std::chrono::steady_clock::now();
-  report.wall_seconds = std::chrono::duration<double>(end - start).count();
-  report.particle_steps_per_second = static_cast<double>(report.steps) * s.particles.size() /
-                                     std::chrono::duration<double>(end - shear_start).count();
-  write_result(p, campaign_text, s, contact, report);
+  report.wall_seconds = wall_before + std::chrono::duration<double>(end - start).count();
+  report.particle_steps_per_second =
+      static_cast<double>(s.step - step_start) * s.particles.size() /
+      std::chrono::duration<double>(end - shear_start).count();
+  const Summary summary = summarise(report.series.columns(), stop_names);
+  write_checkpoint(state_path(p), s, {}, {}, params);
+  write_result(p, campaign_text, s, e.contact, report, summary);
+  std::filesystem::remove(checkpoint_path(p));
   return report;
 }
 

@@ -1,9 +1,17 @@
 // densus_run: runs one point. Usage: densus_run key=value ... (densus_run --help lists keys).
+// SIGINT/SIGTERM: the run checkpoints at its next sample and exits with status 130; running
+// the same command again resumes it.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
 
 #include "engine/run.hpp"
+
+namespace {
+volatile std::sig_atomic_t stop_requested = 0;  // set by the signal handler only
+void on_signal(int) { stop_requested = 1; }
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace densus;
@@ -19,18 +27,30 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto eq = arg.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("expected key=value, got '" + arg + "'");
+      if (eq == std::string::npos)
+        throw std::invalid_argument("expected key=value, got '" + arg + "'");
       set_param(p, arg.substr(0, eq), arg.substr(eq + 1));
     }
-    const RunReport r = run_point(p, "", [](double done, double total) {
+    validate(p);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    RunHooks hooks;
+    hooks.progress = [](double done, double total) {
       std::fprintf(stderr, "\rstrain %.3f / %.3f", done, total);
-    });
+    };
+    hooks.should_stop = [] { return stop_requested != 0; };
+    const RunReport r = run_point(p, "", hooks);
     std::fprintf(stderr, "\n");
-    std::printf("wrote %s: %lld steps, %.1f s, %.2f ns per particle-step\n", p.output.c_str(),
+    if (r.status == "interrupted") {
+      std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
+      return 130;
+    }
+    std::printf("wrote %s (%s, from %s): %lld steps, %.1f s, %.2f ns per particle-step\n",
+                p.output.c_str(), r.status.c_str(), r.started_from.c_str(),
                 static_cast<long long>(r.steps), r.wall_seconds,
                 1e9 / r.particle_steps_per_second);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "densus_run: %s\n", e.what());
+    std::fprintf(stderr, "\ndensus_run: %s\n", e.what());
     return 1;
   }
   return 0;

@@ -43,9 +43,22 @@ const std::vector<Row>& rows() {
        &RunParams::n_slabs},
       {{"stokes_size_factor", "0/1", "1: drag 3 pi eta d_i; 0: the paper's 3 pi eta"},
        &RunParams::stokes_size_factor},
-      {{"strain", "1", "sheared strain to run (cap)"}, &RunParams::strain},
+      {{"alpha", "1", "used only to form K = J + alpha I^2"}, &RunParams::alpha},
+      {{"band_margin", "d", "the central band keeps this far from each wall's grain line"},
+       &RunParams::band_margin},
+      {{"strain", "1", "strain cap after the start of shear"}, &RunParams::strain},
       {{"sample_strain", "1", "strain between two samples of the time series"},
        &RunParams::sample_strain},
+      {{"target_mu_err", "1", "stop when stderr(mu) and stderr(phi) reach targets; 0 = cap"},
+       &RunParams::target_mu_err},
+      {{"target_phi_err", "1", "target standard error of phi (see target_mu_err)"},
+       &RunParams::target_phi_err},
+      {{"check_strain", "1", "strain between two evaluations of the stop rule"},
+       &RunParams::check_strain},
+      {{"checkpoint_seconds", "s", "wall-clock time between two checkpoints"},
+       &RunParams::checkpoint_seconds},
+      {{"start_from", "path", "start from this point's final state (.state.h5); empty = fresh"},
+       &RunParams::start_from},
       {{"output", "path", "result file (HDF5)"}, &RunParams::output},
   };
   return table;
@@ -153,6 +166,12 @@ void validate(const RunParams& p) {
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.sample_strain > 0.0 && p.sample_strain <= p.strain, "sample_strain",
           "must lie in (0, strain]");
+  require(p.alpha >= 0.0, "alpha", "must be >= 0");
+  require(p.band_margin >= 0.0, "band_margin", "must be >= 0");
+  require(p.target_mu_err >= 0.0, "target_mu_err", "must be >= 0");
+  require(p.target_phi_err >= 0.0, "target_phi_err", "must be >= 0");
+  require(p.check_strain > 0.0, "check_strain", "must be > 0");
+  require(p.checkpoint_seconds > 0.0, "checkpoint_seconds", "must be > 0");
   require(!p.output.empty(), "output", "must not be empty");
 }
 

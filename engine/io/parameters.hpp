@@ -30,9 +30,17 @@ struct RunParams {
   std::int64_t profile_memory = 10000;
   std::int64_t n_slabs = 0;
   std::int64_t stokes_size_factor = 0;
+  // The measurements.
+  double alpha = 1.0;        ///< used only to form K = J + alpha I^2 (set by the campaign)
+  double band_margin = 5.0;  ///< central band: this far from each wall's grain line [d]
   // The protocol.
-  double strain = 2.0;
+  double strain = 2.0;  ///< strain cap after the start of shear
   double sample_strain = 0.01;
+  double target_mu_err = 0.0;   ///< stop when stderr(mu) <= this (and phi's); 0 = run to cap
+  double target_phi_err = 0.0;  ///< stop when stderr(phi) <= this (and mu's)
+  double check_strain = 1.0;    ///< strain between two evaluations of the stop rule
+  double checkpoint_seconds = 60.0;  ///< wall-clock time between two checkpoints
+  std::string start_from;       ///< final state (.state.h5) of another point, or empty
   std::string output = "results/run.h5";
 };
 

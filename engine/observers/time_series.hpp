@@ -22,11 +22,18 @@ class TimeSeries {
   const std::vector<double>& column(const std::string& name) const { return columns_.at(name); }
   /// Units and meaning of every column, for the result file.
   static const std::map<std::string, std::string>& docs();
+  /// Restores the columns saved by a checkpoint (taken at a sample boundary).
+  void restore(std::map<std::string, std::vector<double>> columns) {
+    columns_ = std::move(columns);
+    sums_.clear();
+    steps_ = 0;
+  }
 
  private:
   std::map<std::string, std::vector<double>> columns_;
   std::map<std::string, double> sums_;
   long steps_ = 0;
+  double bulk_area_ = 0.0;
 };
 
 }  // namespace densus
