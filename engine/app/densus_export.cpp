@@ -1,0 +1,61 @@
+// densus_export: the summaries of one or many result files as one TSV table, one row per
+// point, for analysis/ and figures/. Usage: densus_export FILE.h5... > points.tsv
+//
+// Columns (all dimensionless, units rho = P = d = 1): point (file), I_over_J (imposed),
+// then for each observable its block-averaged mean and standard error `<name>_err`:
+// I (inertial number, measured), J (viscous number), K (= J + alpha I^2, alpha from the run),
+// stokes (I^2/J; -1 when dry), phi (volume fraction of the central band), mu (tau^p/P^p),
+// shear_rate, pressure (P^p), contacts (per grain), sliding (fraction); then alpha, status,
+// n_grains, seed. A file without a complete summary is an error naming it.
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/io/h5.hpp"
+
+int main(int argc, char** argv) {
+  using namespace densus;
+  if (argc < 2 || std::string(argv[1]) == "--help") {
+    std::fprintf(stderr, "usage: densus_export FILE.h5... > points.tsv\n");
+    return argc < 2 ? 2 : 0;
+  }
+  const std::vector<std::pair<const char*, const char*>> columns = {
+      {"I", "inertial_number"}, {"J", "viscous_number"}, {"K", "K"},
+      {"stokes", "stokes_number"}, {"phi", "phi"}, {"mu", "mu"},
+      {"shear_rate", "shear_rate"}, {"pressure", "pressure"},
+      {"contacts", "contacts_per_grain"}, {"sliding", "sliding_fraction"}};
+  std::string out = "# densus_export: one row per point; units rho = P = d = 1; <x>_err is the "
+                    "block-averaging standard error of <x>\npoint\tI_over_J";
+  for (const auto& [col, name] : columns) out += std::string("\t") + col + "\t" + col + "_err";
+  out += "\talpha\tstatus\tn_grains\tseed\n";
+  try {
+    for (int a = 1; a < argc; ++a) {
+      const H5Reader h5(argv[a]);
+      if (!h5.exists("summary") || h5.attr_int64("/", "complete") != 1)
+        throw std::runtime_error(std::string(argv[a]) + ": no complete summary");
+      char buf[64];
+      out += argv[a];
+      out += "\t" + h5.attr_string("parameters", "I_over_J");
+      for (const auto& [col, name] : columns) {
+        const std::string g = std::string("summary/") + name;
+        if (!h5.exists(g))
+          throw std::runtime_error(std::string(argv[a]) + ": summary lacks '" + name + "'");
+        std::snprintf(buf, sizeof buf, "\t%.10g\t%.6g", h5.attr_double(g, "mean"),
+                      h5.attr_double(g, "stderr"));
+        out += buf;
+      }
+      out += "\t" + h5.attr_string("parameters", "alpha") + "\t" +
+             h5.attr_string("summary", "status") + "\t" +
+             h5.attr_string("parameters", "n_grains") + "\t" +
+             h5.attr_string("parameters", "seed") + "\n";
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "densus_export: %s\n", e.what());
+    return 1;
+  }
+  std::fputs(out.c_str(), stdout);
+  return 0;
+}
