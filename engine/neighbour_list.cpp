@@ -32,7 +32,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   }
   // Cells no smaller than the largest listed centre distance; fewer than 3 columns would
   // make the periodic stencil visit a column twice, so then use a single column.
-  const double reach = 2.0 * rmax + skin_;
+  const double reach = 2.0 * rmax + range_ + skin_;
   int ncx = static_cast<int>(box.lx / reach);
   if (ncx < 3) ncx = 1;
   const int ncy = static_cast<int>((ymax - ymin) / reach) + 1;
@@ -77,7 +77,7 @@ void NeighbourList::build(const Particles& p, const Box& box) {
           const std::uint32_t j = cell_grains_[k];
           if (j <= i || !listable(p, i, j)) continue;
           const double dx = box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
-          const double cut = p.radius[i] + p.radius[j] + skin_;
+          const double cut = p.radius[i] + p.radius[j] + range_ + skin_;
           if (dx * dx + dy * dy < cut * cut) row.push_back(j);
         }
       }
@@ -111,13 +111,13 @@ void NeighbourList::restore(std::vector<std::uint32_t> first_, std::vector<std::
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
                                                                        const Box& box,
-                                                                       double skin) {
+                                                                       double reach_gap) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::uint32_t i = 0; i < p.size(); ++i)
     for (std::uint32_t j = i + 1; j < p.size(); ++j) {
       if (!listable(p, i, j)) continue;
       const double dx = box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
-      const double cut = p.radius[i] + p.radius[j] + skin;
+      const double cut = p.radius[i] + p.radius[j] + reach_gap;
       if (dx * dx + dy * dy < cut * cut) pairs.emplace_back(i, j);
     }
   return pairs;

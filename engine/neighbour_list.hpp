@@ -1,9 +1,10 @@
 #pragma once
 // Verlet list built from a cell list, with the tangential-spring history of every pair.
 //
-// A pair (i < j) is listed when its gap is below `skin`; the list stays valid until some
-// grain has moved by more than skin/2 since the build (then two grains may have closed a gap
-// of at most skin). Wall-grain pairs are never listed: each wall is one rigid body. The
+// A pair (i < j) is listed when its gap is below `range + skin` (range = 0 for contacts; the
+// lubrication list has the largest lubrication cutoff as range); the list stays valid until
+// some grain has moved by more than skin/2 since the build (then two grains may have closed a
+// gap of at most skin). Wall-grain pairs are never listed: each wall is one rigid body. The
 // history xi of a listed pair survives rebuilds; it is zeroed when the contact opens.
 #include <cstdint>
 #include <vector>
@@ -15,7 +16,7 @@ namespace densus {
 
 class NeighbourList {
  public:
-  explicit NeighbourList(double skin = 0.15) : skin_(skin) {}
+  explicit NeighbourList(double skin = 0.15, double range = 0.0) : skin_(skin), range_(range) {}
 
   /// Rebuilds the list and carries the tangential history of pairs that remain listed.
   void build(const Particles& p, const Box& box);
@@ -39,6 +40,7 @@ class NeighbourList {
 
  private:
   double skin_;
+  double range_;
   std::size_t builds_ = 0;
   std::vector<double> x_built_, y_built_;
   // Scratch kept between builds to avoid reallocation.
@@ -48,6 +50,6 @@ class NeighbourList {
 /// All pairs with gap below `skin` by brute force (for tests): (i, j) with i < j.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
                                                                        const Box& box,
-                                                                       double skin);
+                                                                       double reach_gap);
 
 }  // namespace densus
