@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/contact_forces.hpp"
+#include "engine/guard.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/h5.hpp"
 #include "engine/observers/steady_state.hpp"
@@ -47,26 +48,6 @@ void make_parent_dir(const std::string& path) {
   if (!dir.empty()) std::filesystem::create_directories(dir);
 }
 
-/// Stops the run with a clear message when a value stops being finite or overlaps explode.
-void guard(const RunParams& p, const Scene& s, const ContactForces& c) {
-  auto fail = [&](const std::string& what) {
-    std::ostringstream m;
-    m << "point " << p.output << ", step " << s.step << " (strain " << s.strain << "): " << what;
-    throw UnstableRun(m.str());
-  };
-  const Particles& g = s.particles;
-  for (std::size_t i = g.bulk_begin; i < g.bulk_end; ++i)
-    if (!std::isfinite(g.x[i] + g.y[i] + g.vx[i] + g.vy[i] + g.omega[i]))
-      fail("grain " + std::to_string(i) +
-           " has a non-finite state (cause: the forces of the enabled terms; check "
-           "dt_fraction against the stiffest term)");
-  if (c.max_relative_overlap > 0.2)
-    fail("overlap of " + std::to_string(c.max_relative_overlap) +
-         " of a diameter (cause: contacts; dt too large or kn too small for P)");
-  if (!std::isfinite(s.walls.top.y) || s.walls.gap() <= 0.0)
-    fail("the pressure control ran away (gap " + std::to_string(s.walls.gap()) + ")");
-}
-
 void write_summary(H5Writer& h5, const Summary& summary, const std::string& status) {
   h5.attr("summary", "status", status);
   h5.attr("summary", "first_sample", static_cast<std::int64_t>(summary.first_sample));
@@ -89,7 +70,7 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
   h5.attr("/", "git_version", std::string(DENSUS_GIT_VERSION));
   h5.attr("/", "build_flags", std::string(DENSUS_BUILD_FLAGS));
   h5.attr("/", "campaign_text", campaign_text);
-  h5.attr("/", "complete", std::int64_t{1});
+  h5.attr("/", "complete", std::int64_t{r.status == "converged" || r.status == "strain_cap"});
   h5.attr("/", "started_from", r.started_from);
   for (const auto& [key, value] : parameter_text(p)) h5.attr("/parameters", key, value);
   const ControlNumbers cn = control_numbers(p);
@@ -191,33 +172,42 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   auto last_checkpoint = Clock::now();
   const auto shear_start = Clock::now();
   report.status = "strain_cap";
-  while (s.strain - loop["strain0"] < p.strain) {
-    advance(s, e.pipeline);
-    report.series.accumulate(s, contacts);
-    if (s.strain < loop["next_sample"]) continue;
-    guard(p, s, contacts);
-    report.series.sample(s);
-    loop["next_sample"] += p.sample_strain;
-    if (hooks.progress) hooks.progress(s.strain - loop["strain0"], p.strain);
-    if (s.strain >= loop["next_check"]) {
-      loop["next_check"] += p.check_strain;
-      if (targets_reached(summarise(report.series.columns(), stop_names), targets)) {
-        report.status = "converged";
-        break;
+  try {
+    while (s.strain - loop["strain0"] < p.strain) {
+      advance(s, e.pipeline);
+      report.series.accumulate(s, contacts);
+      if (s.strain < loop["next_sample"]) continue;
+      check_state(p.output, s, contacts);
+      report.series.sample(s);
+      loop["next_sample"] += p.sample_strain;
+      if (hooks.progress) hooks.progress(s.strain - loop["strain0"], p.strain);
+      if (s.strain >= loop["next_check"]) {
+        loop["next_check"] += p.check_strain;
+        if (targets_reached(summarise(report.series.columns(), stop_names), targets)) {
+          report.status = "converged";
+          break;
+        }
+      }
+      const bool stop = hooks.should_stop && hooks.should_stop();
+      if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
+                      p.checkpoint_seconds) {
+        loop["wall_seconds"] =
+            wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+        write_checkpoint(checkpoint_path(p), s, report.series.columns(), loop, params);
+        last_checkpoint = Clock::now();
+        if (stop) {
+          report.status = "interrupted";
+          return report;
+        }
       }
     }
-    const bool stop = hooks.should_stop && hooks.should_stop();
-    if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
-                    p.checkpoint_seconds) {
-      loop["wall_seconds"] =
-          wall_before + std::chrono::duration<double>(Clock::now() - start).count();
-      write_checkpoint(checkpoint_path(p), s, report.series.columns(), loop, params);
-      last_checkpoint = Clock::now();
-      if (stop) {
-        report.status = "interrupted";
-        return report;
-      }
-    }
+  } catch (const UnstableRun& err) {
+    // Keep what was measured, marked incomplete (complete = 0), then let the caller know.
+    report.status = std::string("unstable: ") + err.what();
+    report.steps = s.step - static_cast<std::int64_t>(loop["step0"]);
+    write_result(p, campaign_text, s, e.contact, report,
+                 summarise(report.series.columns(), stop_names));
+    throw;
   }
   const auto end = Clock::now();
   report.steps = s.step - static_cast<std::int64_t>(loop["step0"]);

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/guard.hpp"
 #include "engine/io/parameters.hpp"
 #include "engine/observers/time_series.hpp"
 
@@ -43,10 +44,5 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text = "",
 /// Paths derived from the output path.
 std::string checkpoint_path(const RunParams& p);
 std::string state_path(const RunParams& p);
-
-/// Thrown when the run stops being physical; the message names step, particle and cause.
-struct UnstableRun : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 }  // namespace densus
