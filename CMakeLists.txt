@@ -41,3 +41,4 @@ add_subdirectory(tests)
 
 add_executable(densus_bench bench/densus_bench.cpp)
 target_link_libraries(densus_bench PRIVATE densus_engine)
+add_subdirectory(figures)

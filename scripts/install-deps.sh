@@ -6,7 +6,7 @@ packages=(
   build-essential cmake pkg-config git
   libeigen3-dev libhdf5-dev hdf5-tools libgsl-dev
   libgtest-dev googletest libtomlplusplus-dev libfmt-dev
-  gnuplot-nox
+  gnuplot-nox python3
 )
 missing=()
 for p in "${packages[@]}"; do
