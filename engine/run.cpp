@@ -36,7 +36,7 @@ std::map<std::string, std::string> parameter_text(const RunParams& p) {
 bool same_trajectory(const std::map<std::string, std::string>& a,
                      const std::map<std::string, std::string>& b) {
   for (const auto& [key, value] : a) {
-    if (key == "checkpoint_seconds" || key == "output") continue;
+    if (is_provenance_key(key)) continue;
     auto it = b.find(key);
     if (it == b.end() || it->second != value) return false;
   }

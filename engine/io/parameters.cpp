@@ -46,6 +46,10 @@ const std::vector<Row>& rows() {
       {{"alpha", "1", "used only to form K = J + alpha I^2"}, &RunParams::alpha},
       {{"band_margin", "d", "the central band keeps this far from each wall's grain line"},
        &RunParams::band_margin},
+      {{"lubrication", "0/1", "1: lubrication films between grains (needs I_over_J > 0)"},
+       &RunParams::lubrication},
+      {{"lubrication_delta", "d", "regularisation length of the films"},
+       &RunParams::lubrication_delta},
       {{"strain", "1", "strain cap after the start of shear"}, &RunParams::strain},
       {{"sample_strain", "1", "strain between two samples of the time series"},
        &RunParams::sample_strain},
@@ -71,6 +75,18 @@ const Row& row(const std::string& key) {
                               nearest_key(key) + "'?)");
 }
 
+template <class T>
+T parse_number(const std::string& key, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end)
+    throw std::invalid_argument("parameter '" + key + "': '" + text + "' is not a valid " +
+                                (std::is_same_v<T, double> ? "number" : "integer"));
+  return value;
+}
+}  // namespace
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> d(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
@@ -86,25 +102,27 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[b.size()];
 }
 
-template <class T>
-T parse_number(const std::string& key, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end)
-    throw std::invalid_argument("parameter '" + key + "': '" + text + "' is not a valid " +
-                                (std::is_same_v<T, double> ? "number" : "integer"));
-  return value;
-}
-}  // namespace
-
 const std::vector<ParamInfo>& param_table() {
   static const std::vector<ParamInfo> infos = [] {
     std::vector<ParamInfo> v;
-    for (const Row& r : rows()) v.push_back(r.info);
+    for (const Row& r : rows()) {
+      v.push_back(r.info);
+      v.back().type = std::visit(
+          [](auto member) -> std::string {
+            using T = std::remove_cvref_t<decltype(RunParams{}.*member)>;
+            if constexpr (std::is_same_v<T, double>) return "real";
+            if constexpr (std::is_same_v<T, std::int64_t>) return "integer";
+            return "text";
+          },
+          r.member);
+    }
     return v;
   }();
   return infos;
+}
+
+bool is_provenance_key(const std::string& key) {
+  return key == "output" || key == "checkpoint_seconds";
 }
 
 std::string nearest_key(const std::string& key) {
@@ -166,8 +184,21 @@ void validate(const RunParams& p) {
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.sample_strain > 0.0 && p.sample_strain <= p.strain, "sample_strain",
           "must lie in (0, strain]");
+  require(p.lubrication == 0 || p.lubrication == 1, "lubrication", "must be 0 or 1");
+  require(p.lubrication == 0 || p.I_over_J > 0.0, "lubrication",
+          "needs a fluid (I_over_J > 0; I_over_J = 0 means dry)");
+  require(p.lubrication_delta > 0.0, "lubrication_delta", "must be > 0");
   require(p.alpha >= 0.0, "alpha", "must be >= 0");
   require(p.band_margin >= 0.0, "band_margin", "must be >= 0");
+  {
+    // Expected gap at phi ~ 0.8: the central band must keep at least 2 d.
+    const double lx = std::sqrt(p.n_grains * 0.25 * 3.14159265358979 * 13.0 / 12.0 /
+                                (0.8 * p.aspect));
+    require(p.aspect * lx - 2.0 * p.band_margin >= 2.0, "n_grains",
+            "too few grains for the central band: expected gap " + std::to_string(p.aspect * lx) +
+                " d leaves less than 2 d between the two band_margin = " +
+                std::to_string(p.band_margin) + " d strips");
+  }
   require(p.target_mu_err >= 0.0, "target_mu_err", "must be >= 0");
   require(p.target_phi_err >= 0.0, "target_phi_err", "must be >= 0");
   require(p.check_strain > 0.0, "check_strain", "must be > 0");

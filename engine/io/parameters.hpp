@@ -30,6 +30,8 @@ struct RunParams {
   std::int64_t profile_memory = 10000;
   std::int64_t n_slabs = 0;
   std::int64_t stokes_size_factor = 0;
+  std::int64_t lubrication = 0;      ///< 1: lubrication films between grains (PRL Eqs. 2-3)
+  double lubrication_delta = 0.05;   ///< regularisation length delta [d]
   // The measurements.
   double alpha = 1.0;        ///< used only to form K = J + alpha I^2 (set by the campaign)
   double band_margin = 5.0;  ///< central band: this far from each wall's grain line [d]
@@ -47,6 +49,7 @@ struct RunParams {
 /// One row of the parameter table.
 struct ParamInfo {
   std::string key, unit, doc;
+  std::string type = "";  ///< "real", "integer" or "text" (filled by param_table())
 };
 
 /// The table: every key with its unit and meaning.
@@ -59,6 +62,11 @@ std::string get_param(const RunParams& p, const std::string& key);
 void validate(const RunParams& p);
 /// The nearest valid key (edit distance), for error messages.
 std::string nearest_key(const std::string& key);
+/// Levenshtein distance between two words.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+/// True for keys that do not change the trajectory (where the result goes, how often it
+/// checkpoints): a checkpoint or a result is reused whatever their values.
+bool is_provenance_key(const std::string& key);
 
 /// Physical inputs that follow from the control numbers (PHYSICS-NOTES "Units").
 struct ControlNumbers {

@@ -13,6 +13,7 @@ namespace {
 RunParams small_point(const std::string& name) {
   RunParams p;
   p.n_grains = 60;
+  p.band_margin = 2.0;  // a small cell: gap ~ 8 d
   p.inertial_number = 0.1;
   p.strain = 0.4;
   p.sample_strain = 0.01;

@@ -1,0 +1,128 @@
+#include "campaigns/runner/chain.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "campaigns/runner/identity.hpp"
+#include "engine/run.hpp"
+
+namespace densus::campaign {
+
+namespace {
+/// I rounded to 4 significant digits, so ids and logs carry readable numbers.
+double round_sig(double x) {
+  const double scale = std::pow(10.0, 3 - std::floor(std::log10(x)));
+  return std::round(x * scale) / scale;
+}
+}  // namespace
+
+Chain::Chain(Point point, std::string campaign, std::string dir)
+    : point_(std::move(point)), campaign_(std::move(campaign)), dir_(std::move(dir)) {
+  if (point_.control == Control::phi_target)
+    search_.emplace(point_.phi_target, point_.phi_tolerance, point_.phi_max_runs,
+                    point_.params.inertial_number);
+}
+
+Run Chain::make_run(double inertial_number) {
+  Run r;
+  r.params = point_.params;
+  r.params.inertial_number = inertial_number;
+  std::set<std::string> keys = point_.explicit_keys;
+  if (search_) {
+    r.iteration = static_cast<int>(runs_.size()) + 1;
+    if (!runs_.empty() && std::filesystem::exists(state_path(runs_.back().params))) {
+      r.params.start_from = state_path(runs_.back().params);
+      keys.insert("start_from");
+    }
+  }
+  r.id = hash_id(identity_text(r.params, keys));
+  r.params.output = (std::filesystem::path(dir_) / (r.id + ".h5")).string();
+  r.log = (std::filesystem::path(dir_) / (r.id + ".log")).string();
+  r.cost = estimated_particle_steps(r.params);
+  return r;
+}
+
+bool Chain::record_phi(Run& run) {
+  run.phi = summary_phi(run.params.output);
+  if (!search_) return true;  // a fixed point: phi only for the manifest
+  if (!run.phi) return false;
+  search_->record(run.params.inertial_number, *run.phi);
+  return true;
+}
+
+Run* Chain::next() {
+  while (!busy_ && !over_) {
+    std::optional<double> I;
+    if (search_)
+      I = search_->next();
+    else if (runs_.empty())
+      I = point_.params.inertial_number;
+    if (!I) {
+      over_ = true;
+      failed_ = search_ && !search_->converged();
+      break;
+    }
+    runs_.push_back(make_run(search_ ? round_sig(*I) : *I));
+    Run& r = runs_.back();
+    const ResultCheck check = check_result(r.params.output, r.params);
+    if (!check.reusable) {
+      r.note = check.reason;
+      busy_ = true;
+      return &r;
+    }
+    r.status = "skipped";
+    r.git_version = check.git_version;
+    if (!record_phi(r)) {
+      r.note = "result has no /summary/phi (the central-band phi) to search on";
+      over_ = failed_ = true;
+    }
+  }
+  return nullptr;
+}
+
+void Chain::finished(Run& run, int exit_status) {
+  busy_ = false;
+  if (exit_status != 0) {
+    run.status = exit_status == 130 || exit_status == 128 + 15 || exit_status == 128 + 2
+                     ? "interrupted"
+                     : "failed";
+    run.note = "densus_run exit status " + std::to_string(exit_status) + ", see " + run.log;
+    over_ = failed_ = true;
+    return;
+  }
+  const ResultCheck check = check_result(run.params.output, run.params);
+  run.git_version = check.git_version;
+  if (!check.reusable) {
+    run.status = "failed";
+    run.note = "densus_run succeeded but " + check.reason;
+    over_ = failed_ = true;
+    return;
+  }
+  run.status = "done";
+  run.note.clear();
+  if (!record_phi(run)) {
+    run.note = "result has no /summary/phi (the central-band phi) to search on";
+    over_ = failed_ = true;
+  }
+}
+
+std::string Chain::outcome() const {
+  std::ostringstream s;
+  if (!search_) {
+    s << (runs_.empty() ? "nothing to do" : runs_.back().status);
+    return s.str();
+  }
+  const auto& it = search_->iterates();
+  if (search_->converged())
+    s << "converged: phi = " << it.back().phi << " at I = " << it.back().inertial_number;
+  else if (!it.empty())
+    s << "not converged: last phi = " << it.back().phi << " at I = " << it.back().inertial_number;
+  else
+    s << "no measurement (" << (runs_.empty() ? "no run" : runs_.back().note) << ")";
+  s << " after " << it.size() << " run(s), target " << point_.phi_target << " +- "
+    << point_.phi_tolerance;
+  return s.str();
+}
+
+}  // namespace densus::campaign

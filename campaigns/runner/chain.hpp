@@ -1,0 +1,60 @@
+#pragma once
+// A campaign point as a sequence of engine runs: one run for a fixed point; for a phi_target
+// point, one run per search iterate, each continuing from the previous run's final state
+// (start_from). A run whose result is already there and matches is skipped, so a search
+// interrupted or killed at any point resumes where it was.
+#include <deque>
+#include <optional>
+#include <string>
+
+#include "campaigns/runner/phi_search.hpp"
+#include "campaigns/runner/point.hpp"
+
+namespace densus::campaign {
+
+/// One engine invocation. status: pending, running, done, skipped, failed, interrupted,
+/// submitted (to Slurm).
+struct Run {
+  std::string id;
+  RunParams params;   ///< output = <dir>/<id>.h5
+  std::string log;    ///< <dir>/<id>.log
+  int iteration = 0;  ///< 0 for a fixed point; 1, 2, ... in a search
+  std::string status = "pending";
+  std::string note;         ///< why skipped / failed / rerun
+  std::string git_version;  ///< of the result, once there
+  std::optional<double> phi;
+  double cost = 0.0;  ///< estimated particle-steps
+};
+
+class Chain {
+ public:
+  Chain(Point point, std::string campaign, std::string dir);
+
+  /// The next run to start, after skipping every run whose result is already there; nullptr
+  /// if the chain is running one or is over. The pointer stays valid.
+  Run* next();
+  /// Reports how the run returned by next() ended (exit status of densus_run, 128+signal).
+  void finished(Run& run, int exit_status);
+
+  bool over() const { return over_; }
+  bool failed() const { return failed_; }
+  const Point& point() const { return point_; }
+  const std::string& campaign() const { return campaign_; }
+  const std::string& dir() const { return dir_; }
+  const std::deque<Run>& runs() const { return runs_; }
+  std::string outcome() const;  ///< one line: "done", "converged at I = ... after 3 runs", ...
+
+ private:
+  Run make_run(double inertial_number);
+  /// Reads a finished or skipped run's phi and feeds it to the search; false if a search
+  /// needs it and the result has none.
+  bool record_phi(Run& run);
+
+  Point point_;
+  std::string campaign_, dir_;
+  std::deque<Run> runs_;
+  std::optional<PhiSearch> search_;
+  bool busy_ = false, over_ = false, failed_ = false;
+};
+
+}  // namespace densus::campaign

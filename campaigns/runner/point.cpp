@@ -1,0 +1,172 @@
+#include "campaigns/runner/point.hpp"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include "campaigns/runner/identity.hpp"
+#include "campaigns/runner/keys.hpp"
+#include "engine/contact_luding.hpp"
+#include "engine/integrator.hpp"
+
+namespace densus::campaign {
+
+double inertial_from_K(double K, double I_over_J, double alpha) {
+  if (I_over_J == 0.0) return alpha > 0.0 ? std::sqrt(K / alpha) : 0.0;
+  const double inv = 1.0 / I_over_J;
+  return 2.0 * K / (inv + std::sqrt(inv * inv + 4.0 * alpha * K));
+}
+
+double K_of(double inertial_number, double I_over_J, double alpha) {
+  const double J = I_over_J > 0.0 ? inertial_number / I_over_J : 0.0;
+  return J + alpha * inertial_number * inertial_number;
+}
+
+double estimated_particle_steps(const RunParams& p) {
+  const LudingParams c = luding_from_restitution(p.kn, p.restitution, p.mu_p);
+  const double dt = contact_limited_dt(c, 0.5, p.dt_fraction);
+  return static_cast<double>(p.n_grains) * p.strain / (p.inertial_number * dt);
+}
+
+namespace {
+
+/// "parameter 'key': what" (the engine's messages) -> key and what.
+std::pair<std::string, std::string> split_engine_message(const std::string& m) {
+  const std::string tag = "parameter '";
+  const auto a = m.find(tag);
+  if (a == std::string::npos) return {"", m};
+  const auto b = m.find('\'', a + tag.size());
+  if (b == std::string::npos) return {"", m};
+  std::string what = m.substr(b + 1);
+  if (what.rfind(": ", 0) == 0) what = what.substr(2);
+  return {m.substr(a + tag.size(), b - a - tag.size()), what};
+}
+
+double number(const Settings& s, const std::string& key, double fallback) {
+  auto it = s.find(key);
+  return it == s.end() ? fallback : std::stod(it->second.text);
+}
+
+class Resolver {
+ public:
+  Errors errors;
+
+  /// One spec -> its replicates (nothing if the spec is bad).
+  std::vector<Point> resolve(const PointSpec& spec) {
+    Point pt;
+    pt.file = spec.file;
+    pt.label = spec.label;
+    pt.line = spec.line;
+    const Settings& s = spec.settings;
+    // Records a problem at the line of `key` (or of the point) and drops the point.
+    auto bad = [&](const std::string& key, const std::string& what) {
+      auto it = s.find(key);
+      errors.add(spec.file, it != s.end() ? it->second.line : spec.line, key,
+                 what + "; in " + spec.label);
+      return std::vector<Point>{};
+    };
+    bool ok = true;
+    for (const auto& [key, setting] : s) {
+      if (!key_info(key).engine) continue;
+      try {
+        set_param(pt.params, key, setting.text);
+        pt.explicit_keys.insert(key);
+      } catch (const std::invalid_argument& e) {
+        bad(key, split_engine_message(e.what()).second);
+        ok = false;
+      }
+    }
+    if (!ok) return {};
+
+    const bool has_I = s.count("inertial_number"), has_K = s.count("K"),
+               has_phi = s.count("phi_target");
+    if (!s.count("I_over_J")) return bad("I_over_J", "a point needs I_over_J (0 = dry)");
+    if (has_phi) {
+      pt.control = Control::phi_target;
+      if (has_I && has_K)
+        return bad("K", "a phi_target point starts from inertial_number or K, not both");
+    } else if (has_I + has_K != 1) {
+      return bad("", "a point needs exactly one of inertial_number, K, phi_target");
+    } else {
+      pt.control = has_K ? Control::K : Control::inertial_number;
+    }
+    if (has_K) {
+      if (!s.count("alpha"))  // the engine's default alpha is a placeholder, not the paper's
+        return bad("K", "needs alpha to give I (e.g. alpha = 1 in [defaults])");
+      pt.K = number(s, "K", 0.0);
+      if (!(pt.K > 0.0)) return bad("K", "must be > 0");
+      pt.params.inertial_number = inertial_from_K(pt.K, pt.params.I_over_J, pt.params.alpha);
+      if (!(pt.params.inertial_number > 0.0))
+        return bad("K", "no I solves K = J + alpha I^2 for a dry point with alpha = 0");
+      if (pt.control == Control::phi_target) pt.K = 0.0;  // only the start
+    } else if (has_phi && !has_I) {
+      pt.params.inertial_number = 0.01;
+    }
+    if (has_phi) {
+      pt.phi_target = number(s, "phi_target", 0.0);
+      if (!(pt.phi_target > 0.0 && pt.phi_target < 1.0))
+        return bad("phi_target", "must lie in (0, 1)");
+    }
+    pt.phi_tolerance = number(s, "phi_tolerance", pt.phi_tolerance);
+    pt.phi_max_runs = static_cast<int>(number(s, "phi_max_runs", pt.phi_max_runs));
+    const int replicates = static_cast<int>(number(s, "replicates", 1));
+    if (!(pt.phi_tolerance > 0.0)) return bad("phi_tolerance", "must be > 0");
+    if (pt.phi_max_runs < 1) return bad("phi_max_runs", "must be >= 1");
+    if (replicates < 1) return bad("replicates", "must be >= 1");
+
+    pt.params.output = "check.h5";  // chosen per run later; validate() wants one
+    try {
+      validate(pt.params);
+    } catch (const std::invalid_argument& e) {
+      auto [key, what] = split_engine_message(e.what());
+      if (key == "inertial_number" && has_K && !has_I)
+        return bad("K",
+                   "gives I = " + std::to_string(pt.params.inertial_number) + ", but I " + what);
+      return bad(key, what);
+    }
+    std::vector<Point> out;
+    for (int r = 0; r < replicates; ++r) {
+      Point p = pt;
+      p.replicate = r;
+      p.params.seed += r;
+      out.push_back(std::move(p));
+    }
+    return out;
+  }
+};
+
+/// What makes two points of one file the same: their run identity, or for a search its target.
+std::string duplicate_key(const Point& p) {
+  std::string k = p.file + "\n" + identity_text(p.params, p.explicit_keys);
+  if (p.control == Control::phi_target) {
+    // The start of a search does not matter; what it searches for does.
+    RunParams q = p.params;
+    q.inertial_number = RunParams{}.inertial_number;
+    k = p.file + "\n" + identity_text(q, p.explicit_keys) +
+        "phi_target=" + std::to_string(p.phi_target);
+  }
+  return k;
+}
+}  // namespace
+
+std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
+  Resolver resolver;
+  std::vector<Point> all;
+  for (const Campaign& c : campaigns)
+    for (const PointSpec& spec : c.points)
+      for (Point& p : resolver.resolve(spec)) all.push_back(std::move(p));
+  std::map<std::string, const Point*> seen;
+  for (const Point& p : all) {
+    auto [it, fresh] = seen.emplace(duplicate_key(p), &p);
+    if (!fresh)
+      resolver.errors.add(p.file, p.line, "",
+                          "duplicate point: " + p.label + " (seed " +
+                              std::to_string(p.params.seed) + ") is the same as " +
+                              it->second->label + " at " + it->second->file + ":" +
+                              std::to_string(it->second->line));
+  }
+  resolver.errors.throw_if_any();
+  return all;
+}
+
+}  // namespace densus::campaign

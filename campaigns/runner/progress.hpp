@@ -1,0 +1,53 @@
+#pragma once
+// Progress and ETA, for the campaign and for each running point. On a terminal: a block of
+// lines redrawn in place (one for the campaign, one per running point), with events printed
+// above it. Otherwise (a log): events as they happen and a status line every 30 s.
+//
+// ETA: each run has an estimated cost (particle-steps, point.hpp); the campaign fraction is
+// (cost of finished runs + cost x strain fraction of running ones) / cost of every run known,
+// and ETA = elapsed x (1 - f) / f. A phi search adds runs as it goes, so its ETA grows then.
+// A point's ETA is its elapsed time x (strain left / strain done).
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace densus::campaign {
+
+struct RunningPoint {
+  std::string id, label;
+  double strain_done = 0.0, strain_total = 0.0;  ///< from the run's "strain X / Y" lines
+  double seconds = 0.0;                          ///< since it started
+};
+
+struct CampaignStatus {
+  int finished = 0, failed = 0, skipped = 0, waiting = 0;  ///< runs, this invocation
+  double fraction = 0.0;                                   ///< of the known cost
+  std::vector<RunningPoint> running;
+};
+
+class Progress {
+ public:
+  Progress(std::FILE* out, bool terminal, std::string title);
+  /// A line that stays (start, done, failed, ...).
+  void event(const std::string& line);
+  /// The current state; redrawn on a terminal, printed every 30 s otherwise.
+  void update(const CampaignStatus& status);
+  /// Leaves the last state on screen.
+  void finish();
+
+  static std::string duration(double seconds);  ///< "1h02m", "3m05s", "12s"
+
+ private:
+  void clear();
+  std::vector<std::string> lines(const CampaignStatus& s) const;
+
+  std::FILE* out_;
+  bool terminal_;
+  std::string title_;
+  std::chrono::steady_clock::time_point start_, last_print_;
+  int drawn_ = 0;  ///< lines of the block now on screen
+  CampaignStatus last_;
+};
+
+}  // namespace densus::campaign

@@ -1,0 +1,218 @@
+#include "campaigns/runner/scheduler.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+namespace densus::campaign {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+volatile sig_atomic_t signals_seen = 0;  // written by the handler only
+void on_signal(int) { signals_seen = signals_seen + 1; }
+
+void install_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct Child {
+  pid_t pid;
+  Chain* chain;
+  Run* run;
+  Clock::time_point start;
+  off_t log_offset;  ///< log size when the run started: progress is read from there
+  double done = 0.0, total = 0.0;
+};
+
+std::string now_text() {
+  char buf[32];
+  const std::time_t t = std::time(nullptr);
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S", std::localtime(&t));
+  return buf;
+}
+
+/// Starts densus_run for `run`; its output goes to the run's log.
+Child spawn(const std::string& engine, Chain& chain, Run& run) {
+  std::filesystem::create_directories(std::filesystem::path(run.log).parent_path());
+  const int fd = open(run.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open log " + run.log + ": " + std::strerror(errno));
+  const std::vector<std::string> args = engine_arguments(engine, run.params);
+  std::string header = "=== " + now_text() + " densus_campaign: " + chain.point().label + "\n";
+  for (const std::string& a : args) header += a + " ";
+  header += "\n";
+  if (write(fd, header.data(), header.size()) < 0) {
+  }  // the log is best effort
+  const off_t offset = lseek(fd, 0, SEEK_END);
+
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {  // child: only async-signal-safe calls until exec
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(130);
+    const int null = open("/dev/null", O_RDONLY);
+    dup2(null, 0);
+    dup2(fd, 1);
+    dup2(fd, 2);
+    if (!getenv("OMP_NUM_THREADS")) setenv("OMP_NUM_THREADS", "1", 1);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  close(fd);
+  run.status = "running";
+  return {pid, &chain, &run, Clock::now(), offset};
+}
+
+/// Reads the newest "\rstrain X / Y" the child wrote to its log.
+void read_progress(Child& c) {
+  const int fd = open(c.run->log.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return;
+  std::string text;
+  char buf[4096];
+  ssize_t n;
+  if (lseek(fd, c.log_offset, SEEK_SET) >= 0)
+    while ((n = read(fd, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  close(fd);
+  const auto at = text.rfind("\rstrain ");
+  if (at == std::string::npos) return;
+  c.log_offset += static_cast<off_t>(at);  // later reads start at the newest line
+  std::sscanf(text.c_str() + at, "\rstrain %lf / %lf", &c.done, &c.total);
+}
+
+int exit_status(int wstatus) {
+  if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
+  if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
+  return 1;
+}
+
+/// Runs done and skipped, and chains failed, so far.
+CampaignStatus count(const std::vector<Chain>& chains) {
+  CampaignStatus s;
+  for (const Chain& c : chains) {
+    s.failed += c.failed();
+    for (const Run& r : c.runs()) {
+      s.finished += r.status == "done";
+      s.skipped += r.status == "skipped";
+    }
+  }
+  return s;
+}
+
+std::string event_line(const Run& r, const Chain& c, double seconds) {
+  std::string line = r.status + " " + r.id + " " + c.campaign() + " " + c.point().label;
+  if (r.iteration > 0) line += " iteration " + std::to_string(r.iteration);
+  if (seconds > 0.0) line += " (" + Progress::duration(seconds) + ")";
+  if (r.phi) line += " phi = " + std::to_string(*r.phi);
+  if (!r.note.empty() && r.status != "done") line += ": " + r.note;
+  return line;
+}
+}  // namespace
+
+std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p) {
+  std::vector<std::string> args = {engine};
+  for (const ParamInfo& info : param_table())
+    args.push_back(info.key + "=" + get_param(p, info.key));
+  return args;
+}
+
+bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Progress& progress,
+                const std::function<void()>& changed) {
+  install_handlers();
+  std::vector<Run*> ready;  // runs waiting for a free job, in campaign order
+  std::vector<Chain*> owner;
+  double cost_known = 0.0, cost_done = 0.0;
+  auto collect = [&](Chain& c) {  // asks a chain for its next run, reports what it skipped
+    const std::size_t before = c.runs().size();
+    Run* r = c.next();
+    for (std::size_t i = before; i < c.runs().size(); ++i)
+      if (c.runs()[i].status == "skipped") progress.event(event_line(c.runs()[i], c, 0.0));
+    if (c.over() && c.point().control == Control::phi_target)
+      progress.event("search " + c.campaign() + " " + c.point().label + ": " + c.outcome());
+    if (r) ready.push_back(r), owner.push_back(&c), cost_known += r->cost;
+  };
+  for (Chain& c : chains) collect(c);
+  changed();
+
+  std::vector<Child> running;
+  int signalled = 0;
+  Clock::time_point kill_at;
+  while (!ready.empty() || !running.empty()) {
+    if (signals_seen == 0)
+      while (!ready.empty() && static_cast<int>(running.size()) < options.jobs) {
+        Run& r = *ready.front();
+        Chain& c = *owner.front();
+        ready.erase(ready.begin());
+        owner.erase(owner.begin());
+        running.push_back(spawn(options.engine, c, r));
+        progress.event("start " + r.id + " " + c.campaign() + " " + c.point().label +
+                       (r.iteration ? " iteration " + std::to_string(r.iteration) : "") +
+                       (r.note.empty() ? "" : " (" + r.note + ")"));
+        changed();
+      }
+    if (signals_seen > signalled) {  // first signal: TERM; second: KILL
+      for (const Child& ch : running) kill(ch.pid, signals_seen == 1 ? SIGTERM : SIGKILL);
+      if (signalled == 0) {
+        progress.event("interrupted: stopping " + std::to_string(running.size()) +
+                       " run(s); they checkpoint and resume next time");
+        kill_at = Clock::now() + std::chrono::seconds(120);
+      }
+      signalled = signals_seen;
+      ready.clear();
+      owner.clear();
+    }
+    if (signalled && Clock::now() > kill_at)
+      for (const Child& ch : running) kill(ch.pid, SIGKILL);
+
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    for (std::size_t i = 0; i < running.size();) {
+      Child& ch = running[i];
+      int wstatus = 0;
+      if (waitpid(ch.pid, &wstatus, WNOHANG) != ch.pid) {
+        read_progress(ch);
+        ++i;
+        continue;
+      }
+      const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
+      ch.chain->finished(*ch.run, exit_status(wstatus));
+      cost_done += ch.run->cost;
+      progress.event(event_line(*ch.run, *ch.chain, seconds));
+      Chain* c = ch.chain;
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
+      if (signals_seen == 0) collect(*c);
+      changed();
+    }
+    CampaignStatus status = count(chains);
+    double cost_running = 0.0;
+    for (const Child& ch : running) {
+      const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
+      status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
+                                ch.done, ch.total, seconds});
+      if (ch.total > 0.0) cost_running += ch.run->cost * ch.done / ch.total;
+    }
+    status.waiting = static_cast<int>(ready.size());
+    status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;
+    progress.update(status);
+  }
+  progress.finish();
+  return signals_seen == 0;
+}
+
+}  // namespace densus::campaign

@@ -1,0 +1,33 @@
+#pragma once
+// Runs the chains' engine runs as child processes, `jobs` at a time (one core each:
+// OMP_NUM_THREADS=1 unless set). Each child is `densus_run key=value ...`, with stdout and
+// stderr appended to the run's own log, in its own process group (so a terminal's Ctrl-C
+// reaches only the runner), and with SIGTERM as its parent-death signal (a runner killed
+// by -9 still stops its children, which checkpoint and exit).
+//
+// SIGINT/SIGTERM: no new run starts; every child gets SIGTERM, checkpoints at its next sample
+// and exits 130; after 120 s (or a second signal) the rest get SIGKILL. A failed run is
+// reported and the others go on.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "campaigns/runner/chain.hpp"
+#include "campaigns/runner/progress.hpp"
+
+namespace densus::campaign {
+
+struct SchedulerOptions {
+  std::string engine;  ///< path of densus_run
+  int jobs = 1;
+};
+
+/// Runs every chain to its end. `changed` is called after every state change (manifest).
+/// Returns false if a signal stopped the campaign.
+bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Progress& progress,
+                const std::function<void()>& changed);
+
+/// The argv of densus_run for a run: every engine key, explicitly.
+std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p);
+
+}  // namespace densus::campaign
