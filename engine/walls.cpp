@@ -1,5 +1,7 @@
 #include "engine/walls.hpp"
 
+#include <cmath>
+
 namespace densus {
 
 void Walls::impose_shear_velocity() {
@@ -9,15 +11,19 @@ void Walls::impose_shear_velocity() {
 }
 
 void Walls::place_grains(Particles& p, const Box& box) const {
-  for (const WallBody* w : {&bottom, &top})
+  for (const WallBody* w : {&bottom, &top}) {
+    // The body's shift grows without bound (V t); fold it into [0, L_x) first so that
+    // offset + shift stays in [0, 2 L_x), where fold_x is exact.
+    const double shift = w->x - box.lx * std::floor(w->x / box.lx);
     for (std::size_t k = 0; k < w->grains.size(); ++k) {
       const std::uint32_t i = w->grains[k];
-      p.x[i] = box.fold_x(w->x_offset[k] + w->x);
+      p.x[i] = box.fold_x(w->x_offset[k] + shift);
       p.y[i] = w->y_offset[k] + w->y;
       p.vx[i] = w->vx;
       p.vy[i] = w->vy;
       p.omega[i] = 0.0;
     }
+  }
 }
 
 void Walls::collect_forces(const Forces& f) {

@@ -65,3 +65,26 @@ TEST(NeighbourList, HistorySurvivesRebuild) {
   }
   EXPECT_GT(kept, nl.size() / 2);
 }
+
+#include "engine/walls.hpp"
+
+TEST(Walls, GrainsStayInTheBoxAfterManyPeriods) {
+  // The wall body's shift grows as V t; its grains must still be folded into [0, L_x).
+  Particles p;
+  const Box box{10.0};
+  for (int k = 0; k < 10; ++k) p.add(k + 0.5, 0.0, 1.0, Kind::bottom_wall);
+  Walls w;
+  std::vector<std::uint32_t> grains(10);
+  for (int k = 0; k < 10; ++k) grains[k] = k;
+  w.bottom = make_wall(p, grains, 0.0, 1.0);
+  for (double shift : {-1234.56, -25.0, 3.7, 77.7, 1e6 + 0.3}) {
+    w.bottom.x = shift;
+    w.place_grains(p, box);
+    for (int k = 0; k < 10; ++k) {
+      EXPECT_GE(p.x[k], 0.0);
+      EXPECT_LT(p.x[k], box.lx);
+      const double expected = std::fmod(std::fmod(k + 0.5 + shift, 10.0) + 10.0, 10.0);
+      EXPECT_NEAR(p.x[k], expected, 1e-9);
+    }
+  }
+}
