@@ -15,6 +15,24 @@ ContactForces::ContactForces(const LudingParams& c) : params_(c) {
 }
 
 double ContactForces::accumulate(Scene& s) {
+  pairs_recorded_ = record_pairs_;
+  if (record_pairs_) {
+    pairs_.clear();
+    return evaluate<true>(s);
+  }
+  return evaluate<false>(s);
+}
+
+const PairForces& ContactForces::pairs() const {
+  if (!pairs_recorded_)
+    throw std::logic_error(
+        "contacts: the last evaluation recorded no pair forces; call set_record_pairs(true) "
+        "before the step whose stress is sampled");
+  return pairs_;
+}
+
+template <bool Record>
+double ContactForces::evaluate(Scene& s) {
   const Particles& p = s.particles;
   Forces& f = s.forces;
   NeighbourList& nl = s.neighbours;
@@ -48,6 +66,13 @@ double ContactForces::accumulate(Scene& s) {
     n_sliding += r.sliding;
     n_bulk += (p.kind[i] == Kind::bulk && p.kind[j] == Kind::bulk);
     worst = std::max(worst, (reach - dist) / (2.0 * std::min(p.radius[i], p.radius[j])));
+    if constexpr (Record) {
+      pairs_.i.push_back(i);
+      pairs_.j.push_back(j);
+      pairs_.fx.push_back(r.fx);
+      pairs_.fy.push_back(r.fy);
+      pairs_.sliding.push_back(r.sliding);
+    }
   }
   contacts = n_contacts;
   sliding = n_sliding;
