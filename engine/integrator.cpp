@@ -31,16 +31,31 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
   w.collect_forces(s.forces);
   pipeline.injected_power = -(w.bottom.fx * w.bottom.vx + w.top.fx * w.top.vx) -
                             w.pressure * s.box.lx * w.top.vy;
+  if (pipeline.fluid) {
+    FluidCoupling& fluid = *pipeline.fluid;
+    fluid.sync_walls(s);
+    pipeline.injected_power += fluid.wall_power(s);
+    pipeline.fluid_power = fluid.dissipated_power();
+  }
 }
 
 namespace {
-void half_kick(Scene& s, double h) {
+/// Which half kick of the step: the real trajectory (ledger and fluid deposits) or the predictor.
+enum class Kick : bool { predict = false, record = true };
+
+void half_kick(Scene& s, FluidCoupling* fluid, double h, Kick kind) {
   Particles& p = s.particles;
   const Forces& f = s.forces;
-  for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) {
-    p.vx[i] += f.fx[i] * p.inv_mass[i] * h;
-    p.vy[i] += f.fy[i] * p.inv_mass[i] * h;
-    p.omega[i] += f.torque[i] * p.inv_inertia[i] * h;
+  if (!fluid) {  // dry: the plain kick
+    for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) {
+      p.vx[i] += f.fx[i] * p.inv_mass[i] * h;
+      p.vy[i] += f.fy[i] * p.inv_mass[i] * h;
+      p.omega[i] += f.torque[i] * p.inv_inertia[i] * h;
+    }
+  } else {  // translation with the exact drag; no rotational drag in the paper
+    fluid->kick(s, h, kind == Kick::record);
+    for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
+      p.omega[i] += f.torque[i] * p.inv_inertia[i] * h;
   }
   s.walls.top.vy += s.walls.top_acceleration(s.box) * h;
 }
@@ -62,9 +77,11 @@ void drift(Scene& s, double dt) {
 void advance(Scene& s, StepPipeline& pipeline) {
   const double dt = s.dt;
   Particles& p = s.particles;
-  half_kick(s, 0.5 * dt);
+  FluidCoupling* fluid = pipeline.fluid.get();
+  half_kick(s, fluid, 0.5 * dt, Kick::record);
   s.walls.impose_shear_velocity();
   drift(s, dt);
+  if (fluid) fluid->sync_walls(s);
   // Dashpots need the velocity at the end of the step: predict it with the old forces, then
   // correct from the half-step velocity with the new ones. This keeps velocity-dependent
   // forces second order (the half-step velocity alone would lag by dt/2: first order).
@@ -73,7 +90,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
   half.vy.assign(p.vy.begin() + p.bulk_begin, p.vy.begin() + p.bulk_end);
   half.omega.assign(p.omega.begin() + p.bulk_begin, p.omega.begin() + p.bulk_end);
   half.top_vy = s.walls.top.vy;
-  half_kick(s, 0.5 * dt);
+  half_kick(s, fluid, 0.5 * dt, Kick::predict);
   s.walls.place_grains(p, s.box);
   if (s.neighbours.needs_rebuild(p, s.box)) s.neighbours.build(p, s.box);
   compute_forces(s, pipeline);
@@ -81,8 +98,12 @@ void advance(Scene& s, StepPipeline& pipeline) {
   std::copy(half.vy.begin(), half.vy.end(), p.vy.begin() + p.bulk_begin);
   std::copy(half.omega.begin(), half.omega.end(), p.omega.begin() + p.bulk_begin);
   s.walls.top.vy = half.top_vy;
-  half_kick(s, 0.5 * dt);
+  half_kick(s, fluid, 0.5 * dt, Kick::record);
   s.walls.place_grains(p, s.box);
+  if (fluid) {
+    fluid->end_step(s);
+    pipeline.drag_power = fluid->drag_power();
+  }
   s.time += dt;
   s.strain += s.walls.shear_rate * dt;
   ++s.step;

@@ -1,0 +1,170 @@
+#pragma once
+/// The fluid of the paper coupled to the time step: drag + Archimedes on every bulk grain,
+/// integrated exactly inside the half kicks, and the fluid profile u_f(y) fed by the very
+/// impulses the grains received (PRL 109, 118305, "Numerical model" (ii)-(iii); Supplemental
+/// Material, "Solving the two-phase hydrodynamics model").
+///
+/// Owned by StepPipeline::fluid, null when the run is dry (eta_f = 0): the dry step then runs
+/// exactly as without this file. The integrator calls, in each step (see integrator.hpp):
+///     kick(record)   first half kick        -> J, D, u J into the step ledger; J/dt deposited
+///     sync_walls     after the drift        -> no-slip planes and velocities of the profile
+///     kick(predict)  predictor half kick    -> velocity only
+///     (compute_forces: sync_walls, wall_power into injected_power, dissipated_power)
+///     kick(record)   correcting half kick   -> J, D, u J; J/dt deposited
+///     end_step       closes the ledger; FluidProfile::end_step (a solve every profile_every
+///                    steps); phi(y) and the c_i are refreshed every refresh_every steps.
+///
+/// Kick. Grain i (mass m, drag coefficient c_i) over a half step h, with F the other forces
+/// (contacts, ...) held constant and u = (u_f(y_i), 0):
+///     v += (F + c_i (u - v)) (h/m) psi1(c_i h/m)            exact solution, drag.hpp
+/// so there is no stability limit from the drag (integrator.hpp). Rotation keeps the plain kick:
+/// the paper has no rotational drag. Wall grains feel no drag: their centres lie on the
+/// no-slip lines, where u_f is the wall velocity, so their slip is zero; the fluid's stress on
+/// the walls enters through wall_power().
+///
+/// Momentum. Every recorded kick deposits exactly the x-impulse J_i it gave grain i, as the
+/// force J_i/dt at the grain's height of that kick, into FluidProfile: what the grains receive
+/// from the fluid, the fluid loses (its walls supply it: tau_top - tau_bottom = G(H), the
+/// deposits per unit length and step). The predictor kick is discarded by the integrator and
+/// deposits nothing. The y-impulse of the drag is not deposited: the x-averaged fluid has no
+/// y-momentum equation (its pressure takes the y-balance), as in the Supplemental Material.
+///
+/// Local volume fraction phi(y). On the profile's slabs (n_slabs across the gap between the
+/// wall-grain centre lines), the solid area of slab j is the exact area of every disk inside
+/// it (circular segments; overlaps counted twice), bulk and wall grains alike: the half of each
+/// wall grain inside the gap is solid the fluid cannot occupy. phi_j is that area over the
+/// slab's, averaged over the band of about one mean diameter centred on slab j (2k + 1 slabs,
+/// k = round(d/(2 dy) - 1/2); the slab itself for dy >= d), so that thin slabs, which the
+/// fluid needs (see below), do not resolve the layering of single rows. phi_j is capped at
+/// max_volume_fraction (capped_slabs() counts how often). phi and the per-grain
+/// c_i = drag_coefficient(params, d_i, phi(y_i)) are snapshots, taken at construction and
+/// every refresh_every steps (default profile_every, 200 in the paper).
+///
+/// Ledger (drag.hpp). Along the exact trajectory of each kick, Delta(m v^2/2) = F X + u J - D
+/// with D = int c (u - v)^2 dt >= 0. The kick is bilinear in the slip u - v and in F, so each
+/// grain's J and D are a few products with per-grain coefficients, taken from the tested kernel
+/// exponential_kick_ledger() with unit inputs whenever c_i or h change. Per step:
+///     drag_power     = (D_first + D_correct)/dt          Gamma_d+A, x and y
+///     to_grain_power = (u J_first + u J_correct)/dt      power the fluid gives the grains
+///     wall_power     = L_x (tau_top V_top - tau_bottom V_bottom)   power the walls give the fluid
+///     dissipated_power = L_x int eta_f (du/dy)^2 dy                 Gamma_fluid
+/// The grains' balance is exact per kick (measured: 1e-4 of the injected power in a sheared
+/// suspension, the contacts' O(dt^2) included). The fluid's balance, wall_power =
+/// dissipated_power + to_grain_power, holds only for a converged profile: exactly against
+/// slab-centre velocities (fluid_profile.hpp), and against u_f(y_i) up to the slab
+/// discretisation (measured with a profile solved every step: 2-7 % with slabs of d, 1 % with
+/// slabs of d/3, since the fluid follows the grains on the Brinkman length ~ 0.15-0.4 d).
+///
+/// Convergence of the profile iteration (not a limit on dt). FluidProfile solves the Supplemental
+/// Material's explicit fixed point u <- Couette + L F(u), L the double integral. For grains that
+/// do not follow the fluid within one solve (a dense packing holds them), a deviation
+/// a sin(pi y/H) of u_f comes back as -G a with
+///     G = (sum_i c_i)/(eta_f L_x H) (H/pi)^2  ~ 11 phi/(1 - phi) (H/pi)^2    (profile_gain())
+/// independent of eta_f: G ~ 1100 for 200 grains (H ~ 15 d), ~ 5000 for 1000 (H ~ 33 d). The
+/// running mean of profile_memory solves keeps this iteration bounded only for
+/// profile_memory > ~G (ring recurrence: M >= G), and even then does not converge: the ring
+/// keeps an echo of period profile_memory, the slip (what sets the drag and the stresses) is
+/// wrong by O(1) while the velocity looks right, and the fluid's balance misses by 15-50 % of
+/// the injected power (200 grains, eta_f = 10, I = 10^-2, paper's 200 x 10^4; printed by
+/// tests/physics/test_viscous_shear.cpp). A semi-implicit (Newton) solve, which also deposits
+/// the drag coefficients and solves eta u'' = F + A (u - u_used), converges in one solve at any
+/// G and, solved every step, closes the total balance to ~1 % (slabs of d/3). That change
+/// belongs to FluidProfile; refresh_every then keeps phi and the c_i on their own, slower clock.
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "engine/drag.hpp"
+#include "engine/fluid_profile.hpp"
+
+namespace densus {
+
+struct Scene;
+
+class FluidCoupling {
+ public:
+  /// Largest slab volume fraction used in the Archimedes factor 1/(1 - phi).
+  static constexpr double max_volume_fraction = 0.95;
+
+  /// The profile starts as Couette between the scene's walls; phi and c_i from the scene, then
+  /// refreshed every refresh_every steps (0: every fluid.profile_every steps, i.e. after each
+  /// solve). Throws std::invalid_argument if the parameters are inconsistent or the scene has
+  /// no gap.
+  FluidCoupling(const FluidParams& fluid, const DragParams& drag, const Scene& s,
+                int refresh_every = 0);
+
+  /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities.
+  void sync_walls(const Scene& s);
+  /// Translational half kick of the bulk grains over h with the exact drag (see above). With
+  /// record, adds J, D and u J to the step ledger and deposits J/dt into the profile.
+  void kick(Scene& s, double h, bool record);
+  /// Ends the step: closes the ledger (powers over s.dt), advances the profile, and refreshes
+  /// phi and the c_i every refresh_every steps.
+  void end_step(const Scene& s);
+  /// Recomputes phi(y) and every bulk grain's c_i from the current positions.
+  void refresh(const Scene& s);
+
+  /// Gamma_d+A of the last complete step, (D_first + D_correct)/dt.
+  double drag_power() const { return drag_power_; }
+  /// Power given by the fluid to the grains in the last complete step, sum u J / dt.
+  double to_grain_power() const { return to_grain_power_; }
+  /// x-impulse given by the fluid to the grains in the last complete step (= deposited x dt).
+  double step_impulse_x() const { return step_impulse_x_; }
+  /// Power fed by the walls into the fluid, L_x (tau_top V_top - tau_bottom V_bottom).
+  double wall_power(const Scene& s) const;
+  /// Gamma_fluid of the whole cell, L_x FluidProfile::dissipated_power().
+  double dissipated_power() const { return lx_ * profile_.dissipated_power(); }
+  /// G of the explicit profile iteration (see above), from the last refresh; the ring memory
+  /// keeps it bounded only for profile_memory > ~G.
+  double profile_gain() const;
+
+  const FluidProfile& profile() const { return profile_; }
+  /// Drops the profile's memory: u_f becomes linear Couette (e.g. when a run continues from
+  /// another point).
+  void reset_to_couette();
+  const DragParams& drag_params() const { return drag_; }
+  /// phi per slab of the profile, from the last refresh.
+  const std::vector<double>& volume_fraction() const { return phi_; }
+  /// Slabs capped at max_volume_fraction at the last refresh.
+  int capped_slabs() const { return capped_; }
+  /// c of bulk grain i (particle index), from the last refresh.
+  double drag_coefficient_of(std::size_t i) const { return grain_[i - first_].c; }
+
+ private:
+  /// Per-grain coefficients of one half kick of length h_ (see the ledger above): with slip
+  /// s = u - v and other force f,  v += (f + c s) k,  J = s j_slip + f j_force,
+  /// D = s (s d_slip - f d_cross) + f^2 d_force.
+  struct GrainKick {
+    double c, k, j_slip, j_force, d_slip, d_cross, d_force;
+  };
+  /// Recomputes every grain's kick coefficients from its c for a half kick of h.
+  void set_half_step(const Scene& s, double h);
+  template <bool Record>
+  void kick_grains(Scene& s);
+  /// Copies u_f at the nodes and the slab geometry for the kicks (after any profile change).
+  void cache_profile();
+
+  DragParams drag_;
+  FluidProfile profile_;
+  double lx_;
+  std::size_t first_, last_;  ///< bulk range [first_, last_) the coefficients belong to
+  std::vector<double> phi_;
+  std::vector<GrainKick> grain_;
+  std::vector<double> node_u_;  ///< u_f at the profile's nodes, from cache_profile()
+  double y_bottom_ = 0.0, slabs_per_height_ = 0.0;
+  int capped_ = 0;
+  int refresh_every_, steps_since_refresh_ = 0;
+  double h_ = -1.0;  ///< half step of the coefficients (-1: none yet)
+
+  // Step ledger: sums over the recorded kicks of the current step, and the last closed step.
+  double sum_dissipated_ = 0.0, sum_work_ = 0.0, sum_impulse_ = 0.0;
+  double drag_power_ = 0.0, to_grain_power_ = 0.0, step_impulse_x_ = 0.0;
+};
+
+/// The coupling for a run, or null when it is dry (both viscosities 0). Throws
+/// std::invalid_argument when FluidParams and DragParams disagree on eta_f.
+std::unique_ptr<FluidCoupling> make_fluid_coupling(const FluidParams& fluid,
+                                                   const DragParams& drag, const Scene& s,
+                                                   int refresh_every = 0);
+
+}  // namespace densus
