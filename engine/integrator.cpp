@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/lubrication.hpp"
 #include "engine/scene.hpp"
 #include "engine/units.hpp"
 
@@ -103,6 +104,10 @@ void advance(Scene& s, StepPipeline& pipeline) {
   if (fluid) {
     fluid->end_step(s);
     pipeline.drag_power = fluid->drag_power();
+  }
+  if (pipeline.lubrication) {  // film impulses: exact pairwise relaxation (lubrication.hpp)
+    pipeline.lubrication_power = pipeline.lubrication->relax(s, dt) / dt;
+    pipeline.injected_power += pipeline.lubrication->injected_energy() / dt;
   }
   s.time += dt;
   s.strain += s.walls.shear_rate * dt;

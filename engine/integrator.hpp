@@ -9,6 +9,8 @@
 //   6. forces      clear, then every enabled term in order; sum the forces on the walls
 //   7. half kick   v(t+dt) = v(t+dt/2) + F(t+dt)/m dt/2
 //   8. fluid       (only with a fluid) close the drag ledger, advance the fluid profile
+//   9. films       (only with lubrication) exact pairwise relaxation of the film forces over
+//                  dt (engine/lubrication.hpp: unconditionally stable, exact energy ledger)
 //
 // With a fluid (StepPipeline::fluid, engine/fluid_coupling.hpp), the translational part of the
 // three half kicks (1, 4, 7) is the exact exponential kick of m dv/dt = F + c_i (u_f(y_i) - v)
@@ -32,7 +34,8 @@
 // Energy ledger (whole cell, per unit length along z), read after each step:
 //   injected_power = -(F_bottom V_bottom + F_top V_top) - P L_x v_y^top    walls and load on grains
 //                    + L_x (tau_f^top V_top - tau_f^bottom V_bottom)       walls on the fluid
-//   dissipated     = sum(power) + drag_power + fluid_power
+//                    + films' wall work (Lubrication::injected_energy / dt)
+//   dissipated     = sum(power) + drag_power + fluid_power + lubrication_power
 //                    (Gamma_cont, ..., Gamma_d+A, Gamma_fluid of PRL Fig. 1)
 //   stored         = kinetic (grains) + contact elastic + M (v_y^top)^2/2
 //                    (not P L_x y_top: the load's work is already in injected_power)
@@ -45,6 +48,7 @@
 
 #include "engine/contact_luding.hpp"
 #include "engine/fluid_coupling.hpp"
+#include "engine/lubrication.hpp"
 #include "engine/force_term.hpp"
 
 namespace densus {
@@ -63,6 +67,9 @@ struct StepPipeline {
   std::unique_ptr<FluidCoupling> fluid;
   double drag_power = 0.0;   ///< "drag+archimedes", Gamma_d+A over the last step (0 when dry)
   double fluid_power = 0.0;  ///< "fluid", Gamma_fluid of the profile in use (0 when dry)
+  /// Lubrication films, applied after the second half kick (step 8); null when off.
+  std::unique_ptr<Lubrication> lubrication;
+  double lubrication_power = 0.0;  ///< "lubrication", Gamma_lubr over the last step
 
   void add(std::unique_ptr<ForceTerm> term);
   template <class T>
