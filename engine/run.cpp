@@ -10,6 +10,8 @@
 #include "engine/guard.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/io/h5.hpp"
+#include "engine/lubrication.hpp"
+#include "engine/observers/band_observer.hpp"
 #include "engine/observers/steady_state.hpp"
 #include "engine/preparation.hpp"
 
@@ -63,7 +65,8 @@ void write_summary(H5Writer& h5, const Summary& summary, const std::string& stat
 }
 
 void write_result(const RunParams& p, const std::string& campaign_text, const Scene& s,
-                  const LudingParams& c, const RunReport& r, const Summary& summary) {
+                  const LudingParams& c, const RunReport& r, const Summary& summary,
+                  const BandObserver& band, const StepPipeline& pipeline) {
   make_parent_dir(p.output);
   H5Writer h5(p.output);
   h5.attr("/", "schema_version", schema_version);
@@ -84,12 +87,140 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
   h5.attr("/run", "wall_seconds", r.wall_seconds);
   h5.attr("/run", "steps", r.steps);
   h5.attr("/run", "particle_steps_per_second", r.particle_steps_per_second);
+  h5.attr("/resolved", "drag_size_factor",
+          std::string(p.stokes_size_factor ? "stokes: 3 pi eta d_i" : "paper: 3 pi eta"));
   for (const auto& [name, values] : r.series.columns()) {
     h5.dataset("timeseries/" + name, values);
-    h5.attr("timeseries/" + name, "doc", TimeSeries::docs().at(name));
+    h5.attr("timeseries/" + name, "doc", TimeSeries::doc(name));
   }
+  for (const auto& [name, values] : band.series) {
+    h5.dataset("band/" + name, values);
+    h5.attr("band/" + name, "doc", BandObserver::doc(name));
+  }
+  auto profiles = band.profiles(summary.first_sample);
+  if (pipeline.fluid && profiles.count("y")) {
+    std::vector<double> uf;
+    for (double y : profiles["y"]) uf.push_back(pipeline.fluid->profile().velocity(s.walls.bottom.y + y));
+    profiles["u_f"] = std::move(uf);
+  }
+  for (const auto& [name, values] : profiles) h5.dataset("profiles/" + name, values);
   write_summary(h5, summary, r.status);
   h5.commit();
+}
+
+/// The lubrication forces of the last step as pair forces (impulse / dt), for the stress.
+void film_forces(const Lubrication& lub, const Scene& s, PairForces& out) {
+  out.clear();
+  const NeighbourList& nl = lub.pairs();
+  const Particles& p = s.particles;
+  for (std::size_t k = 0; k < nl.size(); ++k) {
+    const double jn = lub.impulse_n()[k], jt = lub.impulse_t()[k];
+    if (jn == 0.0 && jt == 0.0) continue;
+    const std::uint32_t i = nl.first[k], j = nl.second[k];
+    const double dx = s.box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
+    const double d = std::sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
+    out.i.push_back(i);
+    out.j.push_back(j);
+    out.fx.push_back((jn * nx - jt * ny) / s.dt);
+    out.fy.push_back((jn * ny + jt * nx) / s.dt);
+  }
+}
+
+/// Everything the observers hold, as named series for a checkpoint (dots, not slashes).
+std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const BandObserver& band) {
+  std::map<std::string, std::vector<double>> out = ts.columns();
+  for (const auto& [name, v] : band.series) out["band." + name] = v;
+  for (std::size_t k = 0; k < band.profile_blocks.size(); ++k) {
+    const ProfileBlock& b = band.profile_blocks[k];
+    const std::string key = "profile." + std::to_string(k) + ".";
+    out[key + "meta"] = {static_cast<double>(b.first_sample), static_cast<double>(b.samples),
+                         b.gap};
+    out[key + "phi"] = b.phi;
+    out[key + "mass"] = b.mass;
+    out[key + "momentum"] = b.momentum;
+    out[key + "sigma_xx"] = b.sigma_xx;
+    out[key + "sigma_xy"] = b.sigma_xy;
+    out[key + "sigma_yy"] = b.sigma_yy;
+  }
+  return out;
+}
+
+void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandObserver& band) {
+  std::map<std::string, std::vector<double>> columns;
+  for (auto& [name, v] : in) {
+    if (name.rfind("band.", 0) == 0) {
+      band.series[name.substr(5)] = std::move(v);
+    } else if (name.rfind("profile.", 0) == 0) {
+      const std::size_t dot = name.find('.', 8);
+      const std::size_t k = std::stoul(name.substr(8, dot - 8));
+      if (band.profile_blocks.size() <= k) band.profile_blocks.resize(k + 1);
+      ProfileBlock& b = band.profile_blocks[k];
+      const std::string field = name.substr(dot + 1);
+      if (field == "meta") {
+        b.first_sample = static_cast<std::size_t>(v.at(0));
+        b.samples = static_cast<std::size_t>(v.at(1));
+        b.gap = v.at(2);
+      } else if (field == "phi") b.phi = std::move(v);
+      else if (field == "mass") b.mass = std::move(v);
+      else if (field == "momentum") b.momentum = std::move(v);
+      else if (field == "sigma_xx") b.sigma_xx = std::move(v);
+      else if (field == "sigma_xy") b.sigma_xy = std::move(v);
+      else if (field == "sigma_yy") b.sigma_yy = std::move(v);
+    } else {
+      columns[name] = std::move(v);
+    }
+  }
+  ts.restore(std::move(columns));
+}
+
+/// The point's summary: the transient is cut on the band's phi and mu; ratios (mu, I, J, K,
+/// St, dissipation fractions) are ratios of means with linearised errors (steady_state.hpp).
+Summary point_summary(const BandObserver& band, const TimeSeries& ts, double viscosity,
+                      double alpha) {
+  Summary out = summarise(band.series, {"phi", "mu"});
+  const std::size_t first = out.first_sample;
+  auto tail = [&](const std::vector<double>& v, std::size_t from) {
+    return std::span<const double>(v).subspan(std::min(from, v.size()));
+  };
+  if (band.series.count("pressure") && band.series.at("pressure").size() > first) {
+    const auto P = tail(band.series.at("pressure"), first);
+    const auto tau = tail(band.series.at("shear_stress"), first);
+    const auto rate = tail(band.series.at("shear_rate"), first);
+    const double eta = viscosity;
+    out.values["mu"] = derived_average({tau, P}, [](auto& m) { return m[0] / m[1]; });
+    out.values["inertial_number"] =
+        derived_average({rate, P}, [](auto& m) { return m[0] / std::sqrt(m[1]); });
+    out.values["viscous_number"] =
+        derived_average({rate, P}, [eta](auto& m) { return eta * m[0] / m[1]; });
+    out.values["K"] = derived_average({rate, P}, [eta, alpha](auto& m) {
+      return eta * m[0] / m[1] + alpha * m[0] * m[0] / m[1];
+    });
+    if (eta > 0.0)
+      out.values["stokes_number"] = derived_average({rate}, [eta](auto& m) { return m[0] / eta; });
+  }
+  // The wall and ledger series, cut at the same strain.
+  std::size_t from = 0;
+  if (band.series.count("strain") && first < band.series.at("strain").size()) {
+    const double cut = band.series.at("strain")[first];
+    const auto& strain = ts.column("strain");
+    while (from < strain.size() && strain[from] < cut) ++from;
+  }
+  for (const auto& [name, v] : ts.columns())
+    if (v.size() > from) out.values["cell." + name] = block_average(tail(v, from));
+  std::vector<std::string> dissipation;
+  for (const auto& [name, v] : ts.columns())
+    if (name.rfind("power_", 0) == 0 && name != "power_injected") dissipation.push_back(name);
+  std::vector<std::span<const double>> parts;
+  for (const auto& name : dissipation) parts.push_back(tail(ts.column(name), from));
+  if (!parts.empty() && !parts.front().empty())
+    for (std::size_t a = 0; a < dissipation.size(); ++a)
+      out.values["fraction_" + dissipation[a].substr(6)] =
+          derived_average(parts, [a](auto& m) {
+            double total = 0.0;
+            for (double x : m) total += x;
+            return total > 0.0 ? m[a] / total : 0.0;
+          });
+  return out;
 }
 
 struct Engine {
@@ -98,18 +229,42 @@ struct Engine {
   LudingParams contact;
 };
 
-Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string, double>& loop) {
+/// Drag + Archimedes + fluid profile when eta_f > 0, lubrication when asked for.
+void add_fluid_terms(const RunParams& p, Engine& e) {
+  const double eta = control_numbers(p).viscosity;
+  if (eta <= 0.0) return;
+  FluidParams fp;
+  fp.viscosity = eta;
+  fp.profile_every = static_cast<int>(p.profile_every);
+  fp.profile_memory = static_cast<int>(p.profile_memory);
+  fp.n_slabs = static_cast<int>(p.n_slabs > 0 ? p.n_slabs : std::max(4.0, std::round(e.scene.walls.gap())));
+  DragParams dp;
+  dp.viscosity = eta;
+  dp.stokes_size_factor = p.stokes_size_factor != 0;
+  e.pipeline.fluid = make_fluid_coupling(fp, dp, e.scene);
+  if (p.lubrication) {
+    LubricationParams lp;
+    lp.viscosity = eta;
+    lp.delta = p.lubrication_delta;
+    e.pipeline.lubrication = std::make_unique<Lubrication>(lp);
+  }
+}
+
+Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string, double>& loop,
+                    std::map<std::string, std::vector<double>>& series) {
   Engine e;
   e.contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
   e.pipeline.add(std::make_unique<ContactForces>(e.contact));
-  const double shear_rate = control_numbers(p).shear_rate;
+  const ControlNumbers cn = control_numbers(p);
+  const double shear_rate = cn.shear_rate;
   const auto params = parameter_text(p);
   const std::string ckpt = checkpoint_path(p);
   if (std::filesystem::exists(ckpt)) {
     Checkpoint c = read_checkpoint(ckpt);
     if (same_trajectory(params, c.parameters)) {
       e.scene = std::move(c.scene);
-      report.series.restore(std::move(c.series));
+      add_fluid_terms(p, e);
+      series = std::move(c.series);
       loop = std::move(c.protocol);
       report.started_from = "checkpoint";
       return e;
@@ -137,6 +292,7 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
   }
   e.scene.dt = contact_limited_dt(e.contact, cell.d_min, p.dt_fraction);
   if (p.start_from.empty()) compress_to_jammed(e.scene, e.pipeline, CompressParams{});
+  add_fluid_terms(p, e);  // the packing is prepared dry; the fluid starts with the shear
   // A continued point resets its grains to the new affine profile: otherwise the mean flow
   // takes > 100 strains to follow the new wall speed (PHYSICS-NOTES, pitfalls).
   start_shear(e.scene, e.pipeline, shear_rate);
@@ -158,24 +314,45 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   const auto start = Clock::now();
   RunReport report;
   std::map<std::string, double> loop;
-  Engine e = build_engine(p, report, loop);
+  std::map<std::string, std::vector<double>> saved;
+  Engine e = build_engine(p, report, loop, saved);
   Scene& s = e.scene;
-  const ContactForces& contacts = *e.pipeline.find<ContactForces>();
-  const std::vector<std::string> stop_names = {"mu_wall", "phi_cell"};
-  const std::map<std::string, double> targets = {{"mu_wall", p.target_mu_err},
-                                                 {"phi_cell", p.target_phi_err}};
+  ContactForces& contacts = *e.pipeline.find<ContactForces>();
+  const ControlNumbers cn = control_numbers(p);
+  BandParams bp;
+  bp.margin = p.band_margin;
+  bp.alpha = p.alpha;
+  bp.viscosity = cn.viscosity;
+  BandObserver band(bp);
+  unpack(std::move(saved), report.series, band);
+  // The band is sampled ten times per time-series sample, on the steps counted from the
+  // start of shear (so a resumed run samples the same steps).
+  const std::int64_t band_every = std::max<std::int64_t>(
+      1, std::llround(0.1 * p.sample_strain / (cn.shear_rate * s.dt)));
+  const std::map<std::string, double> targets = {{"mu", p.target_mu_err},
+                                                 {"phi", p.target_phi_err}};
   const auto params = parameter_text(p);
   make_parent_dir(p.output);
+  std::vector<NamedPairForces> extra;
+  PairForces film_pairs;
+  if (e.pipeline.lubrication) extra.push_back({"lubrication", &film_pairs});
 
   const double wall_before = loop["wall_seconds"];
   const std::int64_t step_start = s.step;
+  const auto step0 = static_cast<std::int64_t>(loop["step0"]);
   auto last_checkpoint = Clock::now();
   const auto shear_start = Clock::now();
   report.status = "strain_cap";
   try {
     while (s.strain - loop["strain0"] < p.strain) {
+      const bool band_step = (s.step + 1 - step0) % band_every == 0;
+      contacts.set_record_pairs(band_step);
       advance(s, e.pipeline);
-      report.series.accumulate(s, contacts);
+      report.series.accumulate(s, contacts, e.pipeline);
+      if (band_step) {
+        if (e.pipeline.lubrication) film_forces(*e.pipeline.lubrication, s, film_pairs);
+        band.sample(s, contacts.pairs(), extra);
+      }
       if (s.strain < loop["next_sample"]) continue;
       check_state(p.output, s, contacts);
       report.series.sample(s);
@@ -183,7 +360,7 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
       if (hooks.progress) hooks.progress(s.strain - loop["strain0"], p.strain);
       if (s.strain >= loop["next_check"]) {
         loop["next_check"] += p.check_strain;
-        if (targets_reached(summarise(report.series.columns(), stop_names), targets)) {
+        if (targets_reached(point_summary(band, report.series, cn.viscosity, p.alpha), targets)) {
           report.status = "converged";
           break;
         }
@@ -193,7 +370,7 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
                       p.checkpoint_seconds) {
         loop["wall_seconds"] =
             wall_before + std::chrono::duration<double>(Clock::now() - start).count();
-        write_checkpoint(checkpoint_path(p), s, report.series.columns(), loop, params);
+        write_checkpoint(checkpoint_path(p), s, pack(report.series, band), loop, params);
         last_checkpoint = Clock::now();
         if (stop) {
           report.status = "interrupted";
@@ -204,22 +381,22 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   } catch (const UnstableRun& err) {
     // Keep what was measured, marked incomplete (complete = 0), then let the caller know.
     report.status = std::string("unstable: ") + err.what();
-    report.steps = s.step - static_cast<std::int64_t>(loop["step0"]);
+    report.steps = s.step - step0;
     write_result(p, campaign_text, s, e.contact, report,
-                 summarise(report.series.columns(), stop_names));
+                 point_summary(band, report.series, cn.viscosity, p.alpha), band, e.pipeline);
     throw;
   }
   const auto end = Clock::now();
-  report.steps = s.step - static_cast<std::int64_t>(loop["step0"]);
+  report.steps = s.step - step0;
   report.dt = s.dt;
   report.lx = s.box.lx;
   report.wall_seconds = wall_before + std::chrono::duration<double>(end - start).count();
   report.particle_steps_per_second =
       static_cast<double>(s.step - step_start) * s.particles.size() /
       std::chrono::duration<double>(end - shear_start).count();
-  const Summary summary = summarise(report.series.columns(), stop_names);
+  const Summary summary = point_summary(band, report.series, cn.viscosity, p.alpha);
   write_checkpoint(state_path(p), s, {}, {}, params);
-  write_result(p, campaign_text, s, e.contact, report, summary);
+  write_result(p, campaign_text, s, e.contact, report, summary, band, e.pipeline);
   std::filesystem::remove(checkpoint_path(p));
   return report;
 }

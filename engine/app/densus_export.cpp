@@ -5,8 +5,10 @@
 // then for each observable its block-averaged mean and standard error `<name>_err`:
 // I (inertial number, measured), J (viscous number), K (= J + alpha I^2, alpha from the run),
 // stokes (I^2/J; -1 when dry), phi (volume fraction of the central band), mu (tau^p/P^p),
-// shear_rate, pressure (P^p), contacts (per grain), sliding (fraction); then alpha, status,
-// n_grains, seed. A file without a complete summary is an error naming it.
+// shear_rate, pressure (P^p), contacts (per grain), sliding (fraction); the fractions of the
+// dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
+// (0 for a term the run did not have); then alpha, status, n_grains, seed. A file without a
+// complete summary is an error naming it.
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -26,7 +28,15 @@ int main(int argc, char** argv) {
       {"I", "inertial_number"}, {"J", "viscous_number"}, {"K", "K"},
       {"stokes", "stokes_number"}, {"phi", "phi"}, {"mu", "mu"},
       {"shear_rate", "shear_rate"}, {"pressure", "pressure"},
-      {"contacts", "contacts_per_grain"}, {"sliding", "sliding_fraction"}};
+      {"contacts", "contacts_per_grain"}, {"sliding", "sliding_fraction"},
+      {"frac_contacts", "fraction_contacts"}, {"frac_drag", "fraction_drag"},
+      {"frac_lubrication", "fraction_lubrication"}, {"frac_fluid", "fraction_fluid"}};
+  // Absent when the run had no such term (dry: no St, no drag): written as documented.
+  auto optional_value = [](const std::string& name) -> const char* {
+    if (name == "stokes_number") return "\t-1\t0";
+    if (name.rfind("fraction_", 0) == 0) return "\t0\t0";
+    return nullptr;
+  };
   std::string out = "# densus_export: one row per point; units rho = P = d = 1; <x>_err is the "
                     "block-averaging standard error of <x>\npoint\tI_over_J";
   for (const auto& [col, name] : columns) out += std::string("\t") + col + "\t" + col + "_err";
@@ -41,8 +51,13 @@ int main(int argc, char** argv) {
       out += "\t" + h5.attr_string("parameters", "I_over_J");
       for (const auto& [col, name] : columns) {
         const std::string g = std::string("summary/") + name;
-        if (!h5.exists(g))
+        if (!h5.exists(g)) {
+          if (const char* fill = optional_value(name)) {
+            out += fill;
+            continue;
+          }
           throw std::runtime_error(std::string(argv[a]) + ": summary lacks '" + name + "'");
+        }
         std::snprintf(buf, sizeof buf, "\t%.10g\t%.6g", h5.attr_double(g, "mean"),
                       h5.attr_double(g, "stderr"));
         out += buf;

@@ -1,6 +1,7 @@
 #include "engine/observers/steady_state.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace densus {
 
@@ -23,6 +24,30 @@ Summary summarise(const std::map<std::string, std::vector<double>>& series,
     if (v.size() <= out.first_sample) continue;
     out.values[name] = block_average(std::span<const double>(v).subspan(out.first_sample));
   }
+  return out;
+}
+
+BlockAverage derived_average(const std::vector<std::span<const double>>& series,
+                             const std::function<double(const std::vector<double>&)>& f) {
+  const std::size_t n = series.empty() ? 0 : series.front().size();
+  std::vector<double> m(series.size(), 0.0);
+  for (std::size_t a = 0; a < series.size(); ++a) {
+    for (double x : series[a]) m[a] += x;
+    m[a] /= static_cast<double>(std::max<std::size_t>(n, 1));
+  }
+  std::vector<double> grad(series.size());
+  for (std::size_t a = 0; a < series.size(); ++a) {
+    const double h = 1e-6 * (std::abs(m[a]) + 1e-12);
+    std::vector<double> up = m, down = m;
+    up[a] += h;
+    down[a] -= h;
+    grad[a] = (f(up) - f(down)) / (2.0 * h);
+  }
+  std::vector<double> z(n, 0.0);
+  for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t a = 0; a < series.size(); ++a) z[k] += grad[a] * series[a][k];
+  BlockAverage out = block_average(z);
+  out.mean = f(m);
   return out;
 }
 

@@ -5,7 +5,9 @@
 // phi); the later of the two starts is cut from every series. Error bars: Flyvbjerg–Petersen
 // blocking with Lee's plateau rule on what remains. Stop rule: both standard errors at or
 // below their targets with converged blocking. A target of 0 never stops the run early.
+#include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,12 @@ struct Summary {
 /// Summarises every series after the common steady start of `stop_names`.
 Summary summarise(const std::map<std::string, std::vector<double>>& series,
                   const std::vector<std::string>& stop_names);
+
+/// A function of means, f(<x_1>, ..., <x_n>), with its blocking error from the linearised
+/// series z_k = sum_a df/dm_a x_a,k (exact to first order, correlations between the x_a
+/// included). Ratios such as mu = <tau>/<P> are estimated this way, not as means of ratios.
+BlockAverage derived_average(const std::vector<std::span<const double>>& series,
+                             const std::function<double(const std::vector<double>&)>& f);
 
 /// True when every stop observable has a converged error at or below its target (> 0).
 bool targets_reached(const Summary& s, const std::map<std::string, double>& targets);

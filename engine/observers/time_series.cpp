@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/contact_forces.hpp"
+#include "engine/integrator.hpp"
 #include "engine/scene.hpp"
 
 namespace densus {
@@ -26,8 +27,13 @@ const std::map<std::string, std::string>& TimeSeries::docs() {
       {"shear_stress_top", "-F_x of the grains on the top wall / L_x [P]"},
       {"shear_stress_bottom", "F_x of the grains on the bottom wall / L_x [P]"},
       {"kinetic_energy", "bulk translation + rotation, at the end of the interval [P d^2]"},
-      {"contacts_per_grain", "2 x bulk-bulk contacts / bulk grains, interval mean [1]"},
-      {"sliding_fraction", "sliding / all contacts, interval mean [1]"},
+      {"cell_contacts_per_grain", "2 x bulk-bulk contacts / bulk grains, whole cell [1]"},
+      {"cell_sliding_fraction", "sliding / all contacts, whole cell, interval mean [1]"},
+      {"power_injected", "power fed by the walls and the load (integrator.hpp ledger) [P d "
+                         "sqrt(P/rho)]"},
+      {"power_drag", "Gamma_d+A, drag + Archimedes, whole cell [P d sqrt(P/rho)]"},
+      {"power_fluid", "Gamma_fluid of the fluid profile, whole cell [P d sqrt(P/rho)]"},
+      {"power_lubrication", "Gamma_lubr, lubrication films, whole cell [P d sqrt(P/rho)]"},
       {"max_overlap", "largest overlap / smaller diameter in the interval [1]"},
       {"mu_wall", "shear_stress_top / normal_stress_top of the interval (whole cell) [1]"},
       {"phi_cell", "bulk grain area / (L_x H), interval mean (whole cell, walls included) [1]"},
@@ -35,7 +41,26 @@ const std::map<std::string, std::string>& TimeSeries::docs() {
   return d;
 }
 
-void TimeSeries::accumulate(const Scene& s, const ContactForces& c) {
+std::string TimeSeries::doc(const std::string& name) {
+  auto it = docs().find(name);
+  if (it != docs().end()) return it->second;
+  if (name.rfind("power_", 0) == 0)
+    return "power dissipated by the term '" + name.substr(6) + "', whole cell [P d sqrt(P/rho)]";
+  return "";
+}
+
+void TimeSeries::accumulate(const Scene& s, const ContactForces& c, const StepPipeline& pl) {
+  if (term_keys_.size() != pl.terms.size()) {  // built once: no string work per step
+    term_keys_.clear();
+    for (const auto& t : pl.terms) term_keys_.push_back("power_" + std::string(t->name()));
+  }
+  for (std::size_t k = 0; k < pl.terms.size(); ++k) sums_[term_keys_[k]] += pl.power[k];
+  sums_["power_injected"] += pl.injected_power;
+  if (pl.fluid) {
+    sums_["power_drag"] += pl.drag_power;
+    sums_["power_fluid"] += pl.fluid_power;
+  }
+  if (pl.lubrication) sums_["power_lubrication"] += pl.lubrication_power;
   const double lx = s.box.lx;
   const Walls& w = s.walls;
   sums_["gap"] += w.gap();
@@ -45,8 +70,8 @@ void TimeSeries::accumulate(const Scene& s, const ContactForces& c) {
   sums_["shear_stress_bottom"] += w.bottom.fx / lx;
   if (bulk_area_ == 0.0) bulk_area_ = bulk_area(s);  // constant: computed once
   sums_["phi_cell"] += bulk_area_ / (lx * w.gap());
-  sums_["contacts_per_grain"] += 2.0 * c.bulk_contacts / bulk_count(s);
-  sums_["sliding_fraction"] += c.contacts ? double(c.sliding) / c.contacts : 0.0;
+  sums_["cell_contacts_per_grain"] += 2.0 * c.bulk_contacts / bulk_count(s);
+  sums_["cell_sliding_fraction"] += c.contacts ? double(c.sliding) / c.contacts : 0.0;
   double& worst = sums_["max_overlap"];
   worst = std::max(worst, c.max_relative_overlap);
   ++steps_;

@@ -10,11 +10,12 @@ namespace densus {
 
 struct Scene;
 class ContactForces;
+struct StepPipeline;
 
 class TimeSeries {
  public:
   /// Accumulates the current step into the running interval.
-  void accumulate(const Scene& s, const ContactForces& contacts);
+  void accumulate(const Scene& s, const ContactForces& contacts, const StepPipeline& pipeline);
   /// Closes the interval: appends one sample of every column (means over the interval).
   void sample(const Scene& s);
   std::size_t size() const { return columns_.empty() ? 0 : columns_.begin()->second.size(); }
@@ -22,6 +23,8 @@ class TimeSeries {
   const std::vector<double>& column(const std::string& name) const { return columns_.at(name); }
   /// Units and meaning of every column, for the result file.
   static const std::map<std::string, std::string>& docs();
+  /// Unit and meaning of one column (power columns included).
+  static std::string doc(const std::string& name);
   /// Restores the columns saved by a checkpoint (taken at a sample boundary).
   void restore(std::map<std::string, std::vector<double>> columns) {
     columns_ = std::move(columns);
@@ -34,6 +37,7 @@ class TimeSeries {
   std::map<std::string, double> sums_;
   long steps_ = 0;
   double bulk_area_ = 0.0;
+  std::vector<std::string> term_keys_;
 };
 
 }  // namespace densus
