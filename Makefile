@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 TIER ?= paper
 
-.PHONY: all deps build test bench figures clean
+.PHONY: all deps build test bench figures campaign clean
 
 all: build
 
@@ -20,9 +20,13 @@ test: build
 bench: build
 	@$(BUILD)/bin/densus_bench
 
+# Every campaign in tier $(TIER) (default paper), then the tables, the fits and the figures.
 figures: build
-	@echo "figures: the campaign runner and gnuplot scripts are not built yet (issues 5-7);"
-	@echo "         for now this builds the engine; run one point with $(BUILD)/bin/densus_run."
+	@bash scripts/reproduce.sh $(TIER) $(JOBS)
+
+# One campaign file: make campaign FILE=campaigns/fig2_fig3.toml TIER=quick
+campaign: build
+	@$(BUILD)/bin/densus_campaign $(FILE) --tier $(TIER) --jobs $(JOBS)
 
 clean:
 	rm -rf $(BUILD)
