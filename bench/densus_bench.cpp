@@ -1,11 +1,14 @@
 // densus_bench: cost of steady dry shear (mu_p = 0.4, kn = 1e4, dt = t_c/50, I = 0.1), single
 // thread. One machine-readable line per size:
 //   N=<particles> ns_per_particle_step=<median> contacts_per_particle=<z> runs=<k> ...
+// ns_per_particle_step is wall-clock; cpu_ns_per_particle_step (median of the same runs) is the
+// process CPU time, steadier on a loaded machine.
 // The packing is prepared once per size; each timed run shears it for `steps` steps.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -51,24 +54,28 @@ int main(int argc, char** argv) {
     start_shear(s, pipeline, 0.1);
     for (int k = 0; k < 20000; ++k) advance(s, pipeline);  // leave the start-up transient
     const long steps = std::max<long>(1000, particle_steps / static_cast<long>(s.particles.size()));
-    std::vector<double> ns;
+    std::vector<double> ns, cpu_ns;
     double z = 0.0;
     for (int r = 0; r < runs; ++r) {
       std::size_t contacts = 0;
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       for (long k = 0; k < steps; ++k) {
         advance(s, pipeline);
         contacts += pipeline.find<ContactForces>()->contacts;
       }
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu_sec = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       ns.push_back(sec * 1e9 / (static_cast<double>(steps) * s.particles.size()));
+      cpu_ns.push_back(cpu_sec * 1e9 / (static_cast<double>(steps) * s.particles.size()));
       z = 2.0 * contacts / (static_cast<double>(steps) * s.particles.size());
     }
     std::sort(ns.begin(), ns.end());
+    std::sort(cpu_ns.begin(), cpu_ns.end());
     std::printf("N=%zu ns_per_particle_step=%.3f contacts_per_particle=%.3f runs=%d min=%.3f max=%.3f "
-                "steps=%ld neighbours_per_particle=%.3f\n",
+                "steps=%ld neighbours_per_particle=%.3f cpu_ns_per_particle_step=%.3f\n",
                 s.particles.size(), ns[ns.size() / 2], z, runs, ns.front(), ns.back(), steps,
-                static_cast<double>(s.neighbours.size()) / s.particles.size());
+                static_cast<double>(s.neighbours.size()) / s.particles.size(), cpu_ns[cpu_ns.size() / 2]);
     std::fflush(stdout);
   }
 }

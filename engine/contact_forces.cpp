@@ -1,6 +1,8 @@
 #include "engine/contact_forces.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <stdexcept>
 
 #include "engine/scene.hpp"
@@ -38,34 +40,65 @@ double ContactForces::evaluate(Scene& s) {
   NeighbourList& nl = s.neighbours;
   const Box box = s.box;
   const double dt = s.dt;
-  double power = 0.0, worst = 0.0;
-  std::size_t n_contacts = 0, n_sliding = 0, n_bulk = 0;
+  const LudingParams c = params_;
+  // Local __restrict pointers: the vectors' data pointers are loaded once, not after every store.
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict vx = p.vx.data();
+  const double* __restrict vy = p.vy.data();
+  const double* __restrict omega = p.omega.data();
+  const double* __restrict radius = p.radius.data();
+  const Kind* __restrict kind = p.kind.data();
+  const std::uint32_t* __restrict first = nl.first.data();
+  const std::uint32_t* __restrict second = nl.second.data();
+  double* __restrict history = nl.history.data();
+  double* __restrict fx = f.fx.data();
+  double* __restrict fy = f.fy.data();
+  double* __restrict torque = f.torque.data();
+  // Pass 1, branch-free over every listed pair: which pairs touch (their indices, in order,
+  // into touching_), and the spring of every open pair forgotten. Pass 2 evaluates only the
+  // touching pairs, in the same order: the same arithmetic as one loop with a branch, without
+  // the mispredicted branch and with the few registers of a short loop.
   const std::size_t n_pairs = nl.size();
+  touching_.resize(n_pairs);
+  std::uint32_t* __restrict touching = touching_.data();
+  const double lx = box.lx, half = 0.5 * box.lx;
+  std::size_t n_contacts = 0;
   for (std::size_t k = 0; k < n_pairs; ++k) {
-    const std::uint32_t i = nl.first[k], j = nl.second[k];
-    const double dx = box.wrap_dx(p.x[i] - p.x[j]);
-    const double dy = p.y[i] - p.y[j];
-    const double reach = p.radius[i] + p.radius[j];
-    const double d2 = dx * dx + dy * dy;
-    if (d2 >= reach * reach) {
-      nl.history[k] = 0.0;  // the contact opened: forget its spring
-      continue;
-    }
-    const double dist = std::sqrt(d2);
-    const ContactResult r =
-        luding_contact(params_, dx, dy, dist, p.radius[i], p.radius[j], p.vx[i] - p.vx[j],
-                       p.vy[i] - p.vy[j], p.omega[i], p.omega[j], dt, nl.history[k]);
-    f.fx[i] += r.fx;
-    f.fy[i] += r.fy;
-    f.fx[j] -= r.fx;
-    f.fy[j] -= r.fy;
-    f.torque[i] += r.torque_i;
-    f.torque[j] += r.torque_j;
+    const std::uint32_t i = first[k], j = second[k];
+    const double d = x[i] - x[j];
+    const double dx = d > half ? d - lx : (d < -half ? d + lx : d);  // Box::wrap_dx
+    const double dy = y[i] - y[j];
+    const double reach = radius[i] + radius[j];
+    const bool touch = !(dx * dx + dy * dy >= reach * reach);  // a NaN counts as touching
+    touching[n_contacts] = static_cast<std::uint32_t>(k);
+    n_contacts += touch;
+    // history[k] = touch ? history[k] : 0 on the bits, so that an open spring is +0 exactly
+    const std::uint64_t keep = -static_cast<std::uint64_t>(touch);
+    history[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(history[k]) & keep);
+  }
+  double power = 0.0, worst = 0.0;
+  std::size_t n_sliding = 0, n_bulk = 0;
+  for (std::size_t m = 0; m < n_contacts; ++m) {
+    const std::uint32_t k = touching[m];
+    const std::uint32_t i = first[k], j = second[k];
+    const double dx = box.wrap_dx(x[i] - x[j]);
+    const double dy = y[i] - y[j];
+    const double ri = radius[i], rj = radius[j];
+    const double reach = ri + rj;
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const ContactResult r = luding_contact(c, dx, dy, dist, ri, rj, vx[i] - vx[j], vy[i] - vy[j],
+                                           omega[i], omega[j], dt, history[k]);
+    fx[i] += r.fx;
+    fy[i] += r.fy;
+    fx[j] -= r.fx;
+    fy[j] -= r.fy;
+    torque[i] += r.torque_i;
+    torque[j] += r.torque_j;
     power += r.power_dissipated;
-    ++n_contacts;
     n_sliding += r.sliding;
-    n_bulk += (p.kind[i] == Kind::bulk && p.kind[j] == Kind::bulk);
-    worst = std::max(worst, (reach - dist) / (2.0 * std::min(p.radius[i], p.radius[j])));
+    n_bulk += (kind[i] == Kind::bulk && kind[j] == Kind::bulk);
+    worst = std::max(worst, (reach - dist) / (2.0 * std::min(ri, rj)));
     if constexpr (Record) {
       pairs_.i.push_back(i);
       pairs_.j.push_back(j);

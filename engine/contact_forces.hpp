@@ -7,6 +7,8 @@
 // chosen once per evaluation), so the default, non-recording loop is the plain one and pays
 // nothing; the forces are bit-identical either way (tests/unit/test_band_observer.cpp).
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 #include "engine/contact_luding.hpp"
 #include "engine/force_term.hpp"
@@ -42,6 +44,7 @@ class ContactForces final : public ForceTerm {
   LudingParams params_;
   bool record_pairs_ = false, pairs_recorded_ = false;
   PairForces pairs_;
+  std::vector<std::uint32_t> touching_;  ///< scratch: the touching pairs of an evaluation
 };
 
 }  // namespace densus

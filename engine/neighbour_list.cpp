@@ -13,11 +13,31 @@ bool listable(const Particles& p, std::size_t i, std::size_t j) {
 
 bool NeighbourList::needs_rebuild(const Particles& p, const Box& box) const {
   if (x_built_.size() != p.size()) return true;
+  // Almost always false: a branch-free scan that GCC vectorises (local __restrict pointers,
+  // Box::wrap_dx as a select of the shift, the tests summed as 0/1 in a double: GCC vectorises
+  // neither an OR nor a max of doubles here), with an exit only between blocks.
   const double limit2 = 0.25 * skin_ * skin_;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double dx = box.wrap_dx(p.x[i] - x_built_[i]);
-    const double dy = p.y[i] - y_built_[i];
-    if (dx * dx + dy * dy > limit2) return true;
+  const double lx = box.lx, half = 0.5 * box.lx;
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict x0 = x_built_.data();
+  const double* __restrict y0 = y_built_.data();
+  const std::size_t n = p.size();
+  constexpr std::size_t block = 256;
+  for (std::size_t b = 0; b < n; b += block) {
+    const std::size_t e = std::min(n, b + block);
+    double moved = 0.0;
+    for (std::size_t i = b; i < e; ++i) {
+      const double d = x[i] - x0[i];
+      double shift = 0.0;
+      if (d > half) shift = lx;
+      if (d < -half) shift = -lx;
+      const double dx = d - shift, dy = y[i] - y0[i];
+      double out = 0.0;
+      if (dx * dx + dy * dy > limit2) out = 1.0;
+      moved += out;
+    }
+    if (moved > 0.0) return true;
   }
   return false;
 }
