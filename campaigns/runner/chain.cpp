@@ -27,6 +27,7 @@ Chain::Chain(Point point, std::string campaign, std::string dir)
 Run Chain::make_run(double inertial_number) {
   Run r;
   r.params = point_.params;
+  r.campaign = point_.file;
   r.params.inertial_number = inertial_number;
   std::set<std::string> keys = point_.explicit_keys;
   if (search_) {

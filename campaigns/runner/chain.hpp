@@ -24,6 +24,7 @@ struct Run {
   std::string git_version;  ///< of the result, once there
   std::optional<double> phi;
   double cost = 0.0;  ///< estimated particle-steps
+  std::string campaign;  ///< the campaign file, whose text the result file records
 };
 
 class Chain {

@@ -50,7 +50,7 @@ Child spawn(const std::string& engine, Chain& chain, Run& run) {
   std::filesystem::create_directories(std::filesystem::path(run.log).parent_path());
   const int fd = open(run.log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot open log " + run.log + ": " + std::strerror(errno));
-  const std::vector<std::string> args = engine_arguments(engine, run.params);
+  const std::vector<std::string> args = engine_arguments(engine, run.params, run.campaign);
   std::string header = "=== " + now_text() + " densus_campaign: " + chain.point().label + "\n";
   for (const std::string& a : args) header += a + " ";
   header += "\n";
@@ -126,8 +126,11 @@ std::string event_line(const Run& r, const Chain& c, double seconds) {
 }
 }  // namespace
 
-std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p) {
+std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p,
+                                          const std::string& campaign) {
   std::vector<std::string> args = {engine};
+  if (!campaign.empty())
+    args.push_back("--campaign=" + std::filesystem::absolute(campaign).string());
   for (const ParamInfo& info : param_table())
     args.push_back(info.key + "=" + get_param(p, info.key));
   return args;

@@ -28,6 +28,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
                 const std::function<void()>& changed);
 
 /// The argv of densus_run for a run: every engine key, explicitly.
-std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p);
+std::vector<std::string> engine_arguments(const std::string& engine, const RunParams& p,
+                                          const std::string& campaign = "");
 
 }  // namespace densus::campaign

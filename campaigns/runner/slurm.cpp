@@ -74,7 +74,8 @@ std::string write_sbatch_script(const std::vector<const Run*>& runs, const std::
     if (!p.start_from.empty()) p.start_from = fs::absolute(p.start_from).string();
     fs::create_directories(fs::path(p.output).parent_path());
     out << "  " << i << ")  # " << runs[i]->id << "\n    exec";
-    for (const std::string& a : engine_arguments(fs::absolute(engine).string(), p))
+    for (const std::string& a :
+         engine_arguments(fs::absolute(engine).string(), p, runs[i]->campaign))
       out << " " << quoted(a);
     out << " >> " << quoted(fs::absolute(runs[i]->log).string()) << " 2>&1 ;;\n";
   }

@@ -1,9 +1,12 @@
-// densus_run: runs one point. Usage: densus_run key=value ... (densus_run --help lists keys).
+// densus_run: runs one point. Usage: densus_run [--campaign=FILE] key=value ...
+// (densus_run --help lists keys). --campaign records FILE's path and text in the result.
 // SIGINT/SIGTERM: the run checkpoints at its next sample and exits with status 130; running
 // the same command again resumes it.
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "engine/run.hpp"
@@ -16,15 +19,25 @@ void on_signal(int) { stop_requested = 1; }
 int main(int argc, char** argv) {
   using namespace densus;
   RunParams p;
+  std::string campaign_text;
   try {
     for (int a = 1; a < argc; ++a) {
       const std::string arg = argv[a];
       if (arg == "--help" || arg == "-h") {
-        std::printf("usage: densus_run key=value ...\nunits: rho = P = d = 1\n\n");
+        std::printf("usage: densus_run [--campaign=FILE] key=value ...\nunits: rho = P = d = 1\n\n");
         for (const ParamInfo& info : param_table())
           std::printf("  %-20s [%s] %s (default %s)\n", info.key.c_str(), info.unit.c_str(),
                       info.doc.c_str(), get_param(RunParams{}, info.key).c_str());
         return 0;
+      }
+      if (arg.rfind("--campaign=", 0) == 0) {
+        const std::string file = arg.substr(11);
+        std::ifstream in(file);
+        if (!in) throw std::invalid_argument("cannot read campaign file '" + file + "'");
+        std::ostringstream text;
+        text << in.rdbuf();
+        campaign_text = "# campaign file: " + file + "\n" + text.str();
+        continue;
       }
       const auto eq = arg.find('=');
       if (eq == std::string::npos)
@@ -39,7 +52,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "\rstrain %.3f / %.3f", done, total);
     };
     hooks.should_stop = [] { return stop_requested != 0; };
-    const RunReport r = run_point(p, "", hooks);
+    const RunReport r = run_point(p, campaign_text, hooks);
     std::fprintf(stderr, "\n");
     if (r.status == "interrupted") {
       std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
