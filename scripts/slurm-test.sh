@@ -93,6 +93,7 @@ cat > "$W/slurm_tiny.toml" <<'EOF'
 # A tiny campaign for the Slurm test: 3 points, 50 grains, strain 0.05.
 [defaults]
 n_grains = 50
+band_margin = 2
 strain = 0.05
 sample_strain = 0.01
 [tiers.tiny]
