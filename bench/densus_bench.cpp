@@ -52,7 +52,9 @@ int main(int argc, char** argv) {
     loose.load_tolerance = 0.05;
     compress_to_jammed(s, pipeline, loose);
     start_shear(s, pipeline, 0.1);
-    for (int k = 0; k < 20000; ++k) advance(s, pipeline);  // leave the start-up transient
+    // Leave the start-up transient: one strain, over which the loosely compressed packing
+    // dilates to its steady shear density (shorter warm-ups measured a sparser state).
+    while (s.strain < 1.0) advance(s, pipeline);
     const long steps = std::max<long>(1000, particle_steps / static_cast<long>(s.particles.size()));
     std::vector<double> ns, cpu_ns;
     double z = 0.0;
