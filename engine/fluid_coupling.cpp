@@ -26,7 +26,7 @@ FluidCoupling::FluidCoupling(const FluidParams& fluid, const DragParams& drag, c
       lx_(s.box.lx),
       first_(s.particles.bulk_begin),
       last_(s.particles.bulk_end),
-      refresh_every_(refresh_every > 0 ? refresh_every : fluid.profile_every) {
+      refresh_every_(refresh_every > 0 ? refresh_every : default_refresh_every) {
   cache_profile();
   drag_.validate();
   if (refresh_every < 0) throw std::invalid_argument("FluidCoupling: refresh_every must be >= 0");
@@ -51,7 +51,7 @@ void FluidCoupling::reset_to_couette() {
 void FluidCoupling::cache_profile() {
   const int n = profile_.n_slabs();
   node_u_.resize(static_cast<std::size_t>(n) + 1);
-  for (int j = 0; j <= n; ++j) node_u_[j] = profile_.velocity(profile_.node_y(j));
+  for (int j = 0; j <= n; ++j) node_u_[j] = profile_.node_velocity(j);
   y_bottom_ = profile_.node_y(0);
   slabs_per_height_ = n / profile_.gap();
 }
@@ -132,9 +132,13 @@ void FluidCoupling::kick_grains(Scene& s) {
     const GrainKick& g = grain_[i - first_];
     // u_f(y_i) as FluidProfile::velocity (linear between nodes, wall values outside the gap),
     // and the slab of y_i as FluidProfile::slab_of, from one position in slab units.
-    const double t = std::clamp((p.y[i] - y_bottom_) * slabs_per_height_, 0.0, double(n));
+    // (A NaN height goes to slab 0, as in slab_of(), so a diverged grain cannot index out of
+    // the profile.)
+    double t = (p.y[i] - y_bottom_) * slabs_per_height_;
+    t = t >= 0.0 ? std::min(t, double(n)) : 0.0;
     const int slab = std::min(static_cast<int>(t), n - 1);
-    const double u = node_u_[slab] + (t - slab) * (node_u_[slab + 1] - node_u_[slab]);
+    const double frac = t - slab;
+    const double u = node_u_[slab] + frac * (node_u_[slab + 1] - node_u_[slab]);
     const double sx = u - p.vx[i], sy = -p.vy[i];  // slip; the fluid has u_y = 0
     const double fx = f.fx[i], fy = f.fy[i];
     if constexpr (Record) {
@@ -143,7 +147,9 @@ void FluidCoupling::kick_grains(Scene& s) {
                     sy * (sy * g.d_slip - fy * g.d_cross) + fy * fy * g.d_force;
       impulse += jx;
       work += u * jx;
-      profile_.deposit_slab(slab, jx * inv_dt);
+      // The step's mean force J/dt at the grain's height, with its share of d(J/dt)/du: two
+      // recorded half kicks per step, each c h/dt = c/2 for the slow response (see the header).
+      profile_.deposit_at(slab, frac, jx * inv_dt, 0.5 * g.c, u);
     }
     p.vx[i] += (fx + g.c * sx) * g.k;
     p.vy[i] += (fy + g.c * sy) * g.k;

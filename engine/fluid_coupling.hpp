@@ -6,13 +6,15 @@
 ///
 /// Owned by StepPipeline::fluid, null when the run is dry (eta_f = 0): the dry step then runs
 /// exactly as without this file. The integrator calls, in each step (see integrator.hpp):
-///     kick(record)   first half kick        -> J, D, u J into the step ledger; J/dt deposited
+///     kick(record)   first half kick        -> J, D, u J into the step ledger; J/dt, c/2 and
+///                                              the u_f felt deposited
 ///     sync_walls     after the drift        -> no-slip planes and velocities of the profile
 ///     kick(predict)  predictor half kick    -> velocity only
 ///     (compute_forces: sync_walls, wall_power into injected_power, dissipated_power)
-///     kick(record)   correcting half kick   -> J, D, u J; J/dt deposited
+///     kick(record)   correcting half kick   -> J, D, u J; J/dt, c/2, u_f deposited
 ///     end_step       closes the ledger; FluidProfile::end_step (a solve every profile_every
-///                    steps); phi(y) and the c_i are refreshed every refresh_every steps.
+///                    steps, by default every step); phi(y) and the c_i are refreshed every
+///                    refresh_every steps (default 200).
 ///
 /// Kick. Grain i (mass m, drag coefficient c_i) over a half step h, with F the other forces
 /// (contacts, ...) held constant and u = (u_f(y_i), 0):
@@ -23,10 +25,14 @@
 /// the walls enters through wall_power().
 ///
 /// Momentum. Every recorded kick deposits exactly the x-impulse J_i it gave grain i, as the
-/// force J_i/dt at the grain's height of that kick, into FluidProfile: what the grains receive
-/// from the fluid, the fluid loses (its walls supply it: tau_top - tau_bottom = G(H), the
-/// deposits per unit length and step). The predictor kick is discarded by the integrator and
-/// deposits nothing. The y-impulse of the drag is not deposited: the x-averaged fluid has no
+/// force J_i/dt at the grain's height of that kick, into FluidProfile (FluidProfile::deposit_at:
+/// shared between the two nodes of its slab with the weights that interpolate u_f there),
+/// together with c_i/2 (each of the two recorded half kicks of a step carries half of the
+/// step's d(J/dt)/du, c_i h/dt) and the u_f it felt, for the semi-implicit solve: what the
+/// grains receive from the fluid, the fluid loses (its walls supply the loads of the solve,
+/// tau_top - tau_bottom = sum_k Q_k: the deposits, plus with semi_implicit their linearised
+/// response to the new profile; test MomentumGivenToTheGrainsIsTakenFromTheFluid replays it
+/// kick by kick). The predictor kick is discarded by the integrator and deposits nothing. The y-impulse of the drag is not deposited: the x-averaged fluid has no
 /// y-momentum equation (its pressure takes the y-balance), as in the Supplemental Material.
 ///
 /// Local volume fraction phi(y). On the profile's slabs (n_slabs across the gap between the
@@ -38,7 +44,7 @@
 /// fluid needs (see below), do not resolve the layering of single rows. phi_j is capped at
 /// max_volume_fraction (capped_slabs() counts how often). phi and the per-grain
 /// c_i = drag_coefficient(params, d_i, phi(y_i)) are snapshots, taken at construction and
-/// every refresh_every steps (default profile_every, 200 in the paper).
+/// every refresh_every steps (default 200, the paper's sampling window).
 ///
 /// Ledger (drag.hpp). Along the exact trajectory of each kick, Delta(m v^2/2) = F X + u J - D
 /// with D = int c (u - v)^2 dt >= 0. The kick is bilinear in the slip u - v and in F, so each
@@ -48,28 +54,39 @@
 ///     to_grain_power = (u J_first + u J_correct)/dt      power the fluid gives the grains
 ///     wall_power     = L_x (tau_top V_top - tau_bottom V_bottom)   power the walls give the fluid
 ///     dissipated_power = L_x int eta_f (du/dy)^2 dy                 Gamma_fluid
-/// The grains' balance is exact per kick (measured: 1e-4 of the injected power in a sheared
-/// suspension, the contacts' O(dt^2) included). The fluid's balance, wall_power =
-/// dissipated_power + to_grain_power, holds only for a converged profile: exactly against
-/// slab-centre velocities (fluid_profile.hpp), and against u_f(y_i) up to the slab
-/// discretisation (measured with a profile solved every step: 2-7 % with slabs of d, 1 % with
-/// slabs of d/3, since the fluid follows the grains on the Brinkman length ~ 0.15-0.4 d).
+/// The grains' balance is exact per kick (measured: 1e-5-1e-4 of the injected power in a
+/// sheared suspension at I = 10^-2, the contacts' O(dt^2) included; the contacts alone miss
+/// by ~0.5 % at I/J = 100 and 3-4 % at I = 0.1). The fluid's balance, wall_power =
+/// dissipated_power + to_grain_power, is exact for a solved profile against the loads it was
+/// solved with, and, since the loads use the interpolation weights, against the power the
+/// grains receive at their own heights (fluid_profile.hpp): no slab-discretisation error at
+/// any slab width. What remains is that the loads are last step's forces, linearised: with the
+/// default profile (semi-implicit, solved every step, memory 1) the fluid's balance closes to
+/// ~1e-4 of the injected power, from slabs of d to d/6 (test_viscous_shear.cpp; the earlier
+/// slab-centre version missed by 2-7 % with slabs of d, 1 % with d/3).
 ///
-/// Convergence of the profile iteration (not a limit on dt). FluidProfile solves the Supplemental
-/// Material's explicit fixed point u <- Couette + L F(u), L the double integral. For grains that
-/// do not follow the fluid within one solve (a dense packing holds them), a deviation
-/// a sin(pi y/H) of u_f comes back as -G a with
+/// Convergence of the profile (not a limit on dt). FluidProfile's default semi_implicit scheme
+/// is a Newton step: with each kick's force J/dt the grain deposits c_i/2 (two recorded half
+/// kicks a step) and the u_f it felt, so the solve includes the grains' drag response
+/// c_i (u_new - u_seen). c_i bounds the true response of the deposits to u_f (held grains give
+/// c_i; grains that follow the fluid give less, down to m/dt for c_i dt/m >> 1), which is what
+/// makes every solve contract, at any eta_f and any profile_every / profile_memory, and
+/// converge in one solve for held grains (fluid_profile.hpp). Solve every step (the default):
+/// over a window much longer than the drag time m/c_i (~5 steps at eta_f = 10) the grains
+/// follow the fluid, the solve over-predicts their response, and the profile then converges at
+/// ~1/G per solve only (measured with 200 steps a solve, memory 10: stable, but the fluid's
+/// balance off by O(1) for the first strain). The paper's explicit fixed point
+/// (ProfileScheme::explicit_paper) leaves the response out: a deviation a sin(pi y/H) of u_f
+/// comes back as -G a with
 ///     G = (sum_i c_i)/(eta_f L_x H) (H/pi)^2  ~ 11 phi/(1 - phi) (H/pi)^2    (profile_gain())
 /// independent of eta_f: G ~ 1100 for 200 grains (H ~ 15 d), ~ 5000 for 1000 (H ~ 33 d). The
-/// running mean of profile_memory solves keeps this iteration bounded only for
-/// profile_memory > ~G (ring recurrence: M >= G), and even then does not converge: the ring
-/// keeps an echo of period profile_memory, the slip (what sets the drag and the stresses) is
-/// wrong by O(1) while the velocity looks right, and the fluid's balance misses by 15-50 % of
-/// the injected power (200 grains, eta_f = 10, I = 10^-2, paper's 200 x 10^4; printed by
-/// tests/physics/test_viscous_shear.cpp). A semi-implicit (Newton) solve, which also deposits
-/// the drag coefficients and solves eta u'' = F + A (u - u_used), converges in one solve at any
-/// G and, solved every step, closes the total balance to ~1 % (slabs of d/3). That change
-/// belongs to FluidProfile; refresh_every then keeps phi and the c_i on their own, slower clock.
+/// running mean of profile_memory solves keeps it bounded only for profile_memory > ~G, and even
+/// then it rings with period profile_memory: the slip is wrong by O(1) while the velocity looks
+/// right, and the fluid's balance misses by 15-50 % of the injected power (200 grains,
+/// eta_f = 10, I = 10^-2, the paper's 200 x 10^4); shorter memories blow up.
+/// phi and the c_i are refreshed on their own clock, refresh_every steps (default 200, the
+/// paper's sampling window), not at every solve: phi of thin slabs costs a few circular
+/// segments per grain, and it changes on the time the grains take to move.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -85,11 +102,12 @@ class FluidCoupling {
  public:
   /// Largest slab volume fraction used in the Archimedes factor 1/(1 - phi).
   static constexpr double max_volume_fraction = 0.95;
+  /// Steps between two refreshes of phi and the c_i when the caller passes 0.
+  static constexpr int default_refresh_every = 200;
 
   /// The profile starts as Couette between the scene's walls; phi and c_i from the scene, then
-  /// refreshed every refresh_every steps (0: every fluid.profile_every steps, i.e. after each
-  /// solve). Throws std::invalid_argument if the parameters are inconsistent or the scene has
-  /// no gap.
+  /// refreshed every refresh_every steps (0: default_refresh_every). Throws
+  /// std::invalid_argument if the parameters are inconsistent or the scene has no gap.
   FluidCoupling(const FluidParams& fluid, const DragParams& drag, const Scene& s,
                 int refresh_every = 0);
 
@@ -114,8 +132,8 @@ class FluidCoupling {
   double wall_power(const Scene& s) const;
   /// Gamma_fluid of the whole cell, L_x FluidProfile::dissipated_power().
   double dissipated_power() const { return lx_ * profile_.dissipated_power(); }
-  /// G of the explicit profile iteration (see above), from the last refresh; the ring memory
-  /// keeps it bounded only for profile_memory > ~G.
+  /// G of the explicit_paper profile iteration (see above), from the last refresh; its ring
+  /// memory keeps it bounded only for profile_memory > ~G. (semi_implicit needs no such bound.)
   double profile_gain() const;
 
   const FluidProfile& profile() const { return profile_; }

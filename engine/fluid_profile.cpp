@@ -10,28 +10,55 @@ namespace densus {
 void FluidParams::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("FluidParams: " + what); };
   if (!(viscosity > 0.0) || !std::isfinite(viscosity)) fail("viscosity must be finite and > 0");
+  if (scheme != ProfileScheme::semi_implicit && scheme != ProfileScheme::explicit_paper)
+    fail("scheme must be semi_implicit or explicit_paper");
   if (profile_every < 1) fail("profile_every must be >= 1");
   if (profile_memory < 1) fail("profile_memory must be >= 1");
-  if (n_slabs < 1) fail("n_slabs must be >= 1");
+  if (n_slabs < 0) fail("n_slabs must be >= 0 (0: from slab_height)");
+  if (!(slab_height > 0.0) || !std::isfinite(slab_height))
+    fail("slab_height must be finite and > 0");
   if (!(central_band > 0.0 && central_band <= 1.0)) fail("central_band must be in (0, 1]");
+}
+
+int FluidParams::slabs_for(double gap) const {
+  if (n_slabs > 0) return n_slabs;
+  if (!(gap > 0.0) || !std::isfinite(gap))
+    throw std::invalid_argument("FluidParams::slabs_for: the gap must be finite and > 0");
+  return static_cast<int>(std::max(4.0, std::round(gap / slab_height)));
+}
+
+FluidParams FluidParams::paper(double viscosity, int n_slabs) {
+  FluidParams p;
+  p.viscosity = viscosity;
+  p.scheme = ProfileScheme::explicit_paper;
+  p.profile_every = 200;
+  p.profile_memory = 10000;
+  p.n_slabs = n_slabs;
+  return p;
 }
 
 FluidProfile::FluidProfile(const FluidParams& params, double lx, double y_bottom, double y_top,
                            double v_bottom, double v_top)
-    : viscosity_(params.viscosity),
+    : scheme_(params.scheme),
+      viscosity_(params.viscosity),
       every_(params.profile_every),
       memory_(params.profile_memory),
-      n_slabs_(params.n_slabs),
+      n_slabs_(0),
       central_band_(params.central_band),
       lx_(lx) {
   params.validate();
   if (!(lx > 0.0)) throw std::invalid_argument("FluidProfile: lx must be > 0");
   set_walls(y_bottom, y_top, v_bottom, v_top);
+  n_slabs_ = params.slabs_for(y_top - y_bottom);
   const std::size_t record = static_cast<std::size_t>(n_slabs_) + 1;
   ring_.assign(record * static_cast<std::size_t>(memory_), 0.0);
   ring_sum_.assign(record, 0.0);
   mean_dev_.assign(record, 0.0);
-  slab_force_.assign(static_cast<std::size_t>(n_slabs_), 0.0);
+  sums_.assign(record, NodeSums{});
+  sol_.assign(record, 0.0);
+  diag_.assign(record, 0.0);
+  rhs_.assign(record, 0.0);
+  fresh_.assign(record, 0.0);
 }
 
 void FluidProfile::set_walls(double y_bottom, double y_top, double v_bottom, double v_top) {
@@ -49,6 +76,14 @@ int FluidProfile::slab_of(double y) const {
   return t >= n_slabs_ ? n_slabs_ - 1 : static_cast<int>(t);
 }
 
+void FluidProfile::deposit(double y, double fx_coupling) {
+  double t = (y - y_bottom_) / gap() * n_slabs_;
+  if (!(t >= 0.0)) t = 0.0;  // also catches NaN
+  t = std::min(t, static_cast<double>(n_slabs_));
+  const int slab = std::min(static_cast<int>(t), n_slabs_ - 1);
+  deposit_at(slab, t - slab, fx_coupling, 0.0, 0.0);
+}
+
 bool FluidProfile::end_step() {
   if (++pending_steps_ < every_) return false;
   solve_and_push();
@@ -59,7 +94,7 @@ void FluidProfile::reset_to_couette() {
   std::fill(ring_.begin(), ring_.end(), 0.0);
   std::fill(ring_sum_.begin(), ring_sum_.end(), 0.0);
   std::fill(mean_dev_.begin(), mean_dev_.end(), 0.0);
-  std::fill(slab_force_.begin(), slab_force_.end(), 0.0);
+  std::fill(sums_.begin(), sums_.end(), NodeSums{});
   mean_tau_bottom_ = mean_tau_top_ = 0.0;
   ring_next_ = 0;
   pending_steps_ = 0;
@@ -67,32 +102,62 @@ void FluidProfile::reset_to_couette() {
 
 void FluidProfile::solve_and_push() {
   const int n = n_slabs_;
-  const double dy = slab_width();
-  // G_j = int_0^{y_j} <F_x> dy at the nodes: the slab impulse per unit length along x is
-  // (sum of grain forces)/(lx x steps), whatever the slab height (SM Eq. 4 with dV = lx dy).
-  const double per_length = 1.0 / (lx_ * pending_steps_);
-  std::vector<double> g(static_cast<std::size_t>(n) + 1, 0.0);
-  for (int j = 0; j < n; ++j) g[j + 1] = g[j] + slab_force_[j] * per_length;
-  // Trapezoid of G per slab, exact for piecewise-constant forcing. The deviation from Couette
-  // uses G - mean(G), so w vanishes at both walls: tau_0 = eta (V_t - V_b)/H - mean(G).
-  double g_mean = 0.0;
-  for (int j = 0; j < n; ++j) g_mean += 0.5 * (g[j] + g[j + 1]);
-  g_mean /= n;
-
-  std::vector<double> fresh(static_cast<std::size_t>(n) + 1);
-  double w = 0.0;
-  for (int j = 1; j < n; ++j) {
-    w += dy / viscosity_ * (0.5 * (g[j - 1] + g[j]) - g_mean);
-    fresh[j - 1] = w;
+  const double e = viscosity_ / slab_width();  // eta_f/dy
+  // Loads per unit length along x and per step: SM Eq. 4 with dV = lx dy, averaged over the
+  // pending steps. explicit_paper keeps only the forces (no drag matrix, no linearisation).
+  const double per = 1.0 / (lx_ * pending_steps_);
+  const bool newton = scheme_ == ProfileScheme::semi_implicit;
+  for (NodeSums& a : sums_) {
+    a.force *= per;
+    a.drag_u = newton ? a.drag_u * per : 0.0;
+    a.drag = newton ? a.drag * per : 0.0;
+    a.drag_next = newton ? a.drag_next * per : 0.0;
   }
-  fresh[n - 1] = -g_mean;    // tau_bottom minus the Couette stress
-  fresh[n] = g[n] - g_mean;  // tau_top minus the Couette stress
+  // Couette nodal values, then the deviation w = u - Couette (w_0 = w_n = 0) from
+  //   e (w_{k-1} - 2 w_k + w_{k+1}) - (C w)_k = P_k - B_k + (C couette)_k,   k = 1 .. n-1,
+  // written with the symmetric positive definite matrix e (-D2) + C and solved by Thomas, with
+  // off-diagonals o_k = C_k,k+1 - e between nodes k and k + 1.
+  std::vector<double>& u = sol_;
+  for (int k = 0; k <= n; ++k) u[k] = v_bottom_ + (v_top_ - v_bottom_) * k / n;
+  auto c_times = [&](int k) {  // (C u)_k with the current u on nodes 0..n
+    double r = sums_[k].drag * u[k];
+    if (k > 0) r += sums_[k - 1].drag_next * u[k - 1];
+    if (k < n) r += sums_[k].drag_next * u[k + 1];
+    return r;
+  };
+  for (int k = 1; k < n; ++k) {
+    diag_[k] = 2.0 * e + sums_[k].drag;
+    rhs_[k] = -(sums_[k].force - sums_[k].drag_u + c_times(k));
+  }
+  for (int k = 2; k < n; ++k) {
+    const double o = sums_[k - 1].drag_next - e;
+    const double m = o / diag_[k - 1];
+    diag_[k] -= m * o;
+    rhs_[k] -= m * rhs_[k - 1];
+  }
+  std::vector<double>& w = fresh_;  // deviations at the nodes, reused below as the record
+  w[0] = 0.0;
+  w[n] = 0.0;
+  for (int k = n - 1; k >= 1; --k)
+    w[k] = (rhs_[k] - (sums_[k].drag_next - e) * w[k + 1]) / diag_[k];
+  for (int k = 1; k < n; ++k) u[k] += w[k];
+  // Loads at the solution, Q_k = P_k - B_k + (C u)_k, and the wall stresses minus Couette's:
+  // tau_b = e (u_1 - u_0) - Q_0, tau_t = e (u_n - u_{n-1}) + Q_n.
+  auto load = [&](int k) { return sums_[k].force - sums_[k].drag_u + c_times(k); };
+  double total = 0.0;
+  for (int k = 0; k <= n; ++k) total += load(k);
+  const double tau_b = e * w[1] - load(0), tau_t = -e * w[n - 1] + load(n);
+  last_total_load_ = total;
+  // Record layout [w_1 .. w_{n-1}, tau_b', tau_t'] (in place: w_k moves to slot k - 1).
+  for (int k = 1; k < n; ++k) w[k - 1] = w[k];
+  w[n - 1] = tau_b;
+  w[n] = tau_t;
 
   // The new record replaces the oldest one (the ring starts full of zero records: Couette).
   double* rec = ring_.data() + static_cast<std::size_t>(ring_next_) * (n + 1);
   for (int k = 0; k <= n; ++k) {
-    ring_sum_[k] += fresh[k] - rec[k];
-    rec[k] = fresh[k];
+    ring_sum_[k] += w[k] - rec[k];
+    rec[k] = w[k];
   }
   if (++ring_next_ == memory_) {  // once per wrap, re-add from scratch so rounding cannot drift
     ring_next_ = 0;
@@ -104,7 +169,7 @@ void FluidProfile::solve_and_push() {
   mean_tau_bottom_ = ring_sum_[n - 1] * inv_m;
   mean_tau_top_ = ring_sum_[n] * inv_m;
   ++solves_;
-  std::fill(slab_force_.begin(), slab_force_.end(), 0.0);
+  std::fill(sums_.begin(), sums_.end(), NodeSums{});
   pending_steps_ = 0;
 }
 

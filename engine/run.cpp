@@ -237,7 +237,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   fp.viscosity = eta;
   fp.profile_every = static_cast<int>(p.profile_every);
   fp.profile_memory = static_cast<int>(p.profile_memory);
-  fp.n_slabs = static_cast<int>(p.n_slabs > 0 ? p.n_slabs : std::max(4.0, std::round(e.scene.walls.gap())));
+  fp.n_slabs = static_cast<int>(p.n_slabs);  // 0: FluidParams picks d/3 slabs
   DragParams dp;
   dp.viscosity = eta;
   dp.stokes_size_factor = p.stokes_size_factor != 0;

@@ -26,8 +26,8 @@ struct RunParams {
   double mu_p = 0.4;
   double dt_fraction = 0.02;
   // The fluid.
-  std::int64_t profile_every = 200;
-  std::int64_t profile_memory = 10000;
+  std::int64_t profile_every = 1;   ///< semi-implicit solve every step (fluid_profile.hpp)
+  std::int64_t profile_memory = 1;
   std::int64_t n_slabs = 0;
   std::int64_t stokes_size_factor = 0;
   std::int64_t lubrication = 0;      ///< 1: lubrication films between grains (PRL Eqs. 2-3)

@@ -1,10 +1,15 @@
 // Sheared suspension with the fluid on (engine/fluid_coupling.hpp): a small cell of 200 grains,
-// kn = 10^4, e = 0.9, mu_p = 0.4, at the contact-limited time step.
-//   - the viscous point I/J = 0.1 (eta_f = 10, I = 10^-2) runs clean, with overlaps below 1 % of
-//     d once the start-up transient is over, and the grains' energy ledger closes;
-//   - the hard case eta_f = 10^3 (I/J = 10^-3) runs at a step 24 x beyond the explicit drag
-//     limit with no NaN and overlaps below 1 % of d.
-// The fluid profile uses the paper's averaging (200 steps per solve, 10^4 solves in memory).
+// kn = 10^4, e = 0.9, mu_p = 0.4, at the contact-limited time step, with the default fluid
+// profile (semi-implicit Newton solve every step, memory 1, slabs of d/3; fluid_profile.hpp).
+//   - the viscous point I/J = 0.1 (eta_f = 10, I = 10^-2) and the inertial point I/J = 100
+//     (eta_f = 10^-2, I = 10^-2) close the whole energy balance, walls -> contacts + drag +
+//     fluid + stored, within 2 % (measured: ~1e-4 and ~0.5 %, the latter from the contacts'
+//     O(dt^2) at this I; at I = 0.1 the contacts alone miss by 3-4 %, even nearly dry), and run
+//     with overlaps below 1 % of d once the start-up transient is over;
+//   - the hard case eta_f = 10^3 (I/J = 10^-3) runs at a step ~30 x beyond the explicit drag
+//     limit with no NaN, overlaps below 1 % of d, and closes the balance too;
+//   - the semi-implicit profile stays stable with the paper's 200 steps a solve and a memory of
+//     only 10, where the paper's explicit scheme blows up (its gain here is ~10^3).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,18 +40,15 @@ const Scene& jammed_cell() {
   return cell;
 }
 
-/// The jammed cell sheared at gamma_dot in a fluid of viscosity eta (slabs of about d).
+/// The jammed cell sheared at gamma_dot in a fluid of viscosity eta, with the default profile
+/// unless told otherwise.
 struct WetRun {
   Scene s;
   StepPipeline pipeline;
-  WetRun(double eta, double shear_rate) : s(jammed_cell()) {
+  WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}) : s(jammed_cell()) {
     pipeline.add(std::make_unique<ContactForces>(kContacts));
     start_shear(s, pipeline, shear_rate);
-    FluidParams fluid;
     fluid.viscosity = eta;
-    fluid.profile_every = 200;
-    fluid.profile_memory = 10000;
-    fluid.n_slabs = static_cast<int>(std::lround(s.walls.gap()));
     pipeline.fluid = make_fluid_coupling(fluid, DragParams{eta}, s);
     compute_forces(s, pipeline);
   }
@@ -71,8 +73,25 @@ struct WetRun {
 /// Time integrals of the ledger over a window (integrator.hpp, fluid_coupling.hpp).
 struct Window {
   double injected = 0, contacts = 0, drag = 0, fluid = 0, fluid_walls = 0, to_grains = 0;
-  double stored_change = 0, max_overlap = 0;
+  double stored_change = 0, max_overlap = 0, max_slip = 0;
   bool finite = true;
+  /// The three balances, as fractions of the injected energy:
+  /// grains: walls -> grains (through contacts) + fluid -> grains = contacts + drag + stored;
+  /// fluid:  walls -> fluid = Gamma_fluid + fluid -> grains;
+  /// total:  all walls = contacts + drag + Gamma_fluid + stored (their sum).
+  double grains() const {
+    return (injected - fluid_walls + to_grains - contacts - drag - stored_change) / injected;
+  }
+  double fluid_balance() const { return (fluid_walls - fluid - to_grains) / injected; }
+  double total() const { return (injected - contacts - drag - fluid - stored_change) / injected; }
+  void print(const char* name, double strain) const {
+    std::printf("%s, %.3g strain: injected %.4g; dissipated: contacts %.3f, drag+A %.3f, fluid "
+                "%.3f; stored change %.3g; max overlap %.4f\n",
+                name, strain, injected, contacts / injected, drag / injected, fluid / injected,
+                stored_change, max_overlap);
+    std::printf("  residuals / injected: grains %+.2e, fluid %+.2e, TOTAL %+.2e\n", grains(),
+                fluid_balance(), total());
+  }
 };
 
 Window run_window(WetRun& run, long steps) {
@@ -89,9 +108,16 @@ Window run_window(WetRun& run, long steps) {
     w.fluid_walls += f.wall_power(s) * s.dt;
     w.to_grains += f.to_grain_power() * s.dt;
     w.max_overlap = std::max(w.max_overlap, run.contacts().max_relative_overlap);
-    if (k % 1000 == 0 && !run.finite()) {
-      w.finite = false;
-      return w;
+    if (k % 1000 == 0) {
+      if (!run.finite()) {
+        w.finite = false;
+        return w;
+      }
+      // |u_f| against the walls' speed: a diverging profile shows here first.
+      const FluidProfile& p = f.profile();
+      const double v = std::max(std::abs(s.walls.top.vx), std::abs(s.walls.bottom.vx));
+      for (int j = 0; j <= p.n_slabs(); ++j)
+        w.max_slip = std::max(w.max_slip, std::abs(p.velocity(p.node_y(j))) / v);
     }
   }
   w.finite = run.finite();
@@ -99,33 +125,44 @@ Window run_window(WetRun& run, long steps) {
   return w;
 }
 
-TEST(ViscousShear, ViscousPointRunsCleanAndTheGrainLedgerCloses) {
+/// Start-up (half a strain from the jammed packing), then a quarter strain measured.
+Window steady_window(WetRun& run, double rate, const char* name, Window* start_up = nullptr) {
+  const long per_strain = std::lround(1.0 / (rate * run.s.dt));
+  const Window start = run_window(run, per_strain / 2);
+  if (start_up) *start_up = start;
+  if (!start.finite) return start;
+  const Window w = run_window(run, per_strain / 4);
+  w.print(name, 0.25);
+  std::printf("  (start-up max overlap %.4f)\n", start.max_overlap);
+  return w;
+}
+
+TEST(ViscousShear, ViscousPointClosesTheEnergyBalance) {
   const double eta = 10.0, rate = 1e-2;  // I/J = 0.1, I = 0.01, J = 0.1
   WetRun run(eta, rate);
-  const long per_strain = std::lround(1.0 / (rate * run.s.dt));
-  const Window start = run_window(run, per_strain / 2);  // start-up: jammed, not yet dilated
-  ASSERT_TRUE(start.finite);
-  const Window w = run_window(run, per_strain / 4);
+  const Window w = steady_window(run, rate, "viscous point I/J = 0.1");
   ASSERT_TRUE(w.finite);
   EXPECT_LT(w.max_overlap, 0.01);
-  // The grains' ledger (exact per kick, O(dt^2) for the contacts): power from the walls through
-  // contacts plus power from the fluid = contact and drag dissipation + change of stored energy.
-  const double through_contacts = w.injected - w.fluid_walls;
-  const double grains = through_contacts + w.to_grains - w.contacts - w.drag - w.stored_change;
-  const double total = w.injected - w.contacts - w.drag - w.fluid - w.stored_change;
-  const double fluid = w.fluid_walls - w.fluid - w.to_grains;
-  std::printf("viscous point, %.2f strain: injected %.4g; dissipated: contacts %.3f, drag+A %.3f, "
-              "fluid %.3f; stored change %.3g; max overlap %.4f\n",
-              0.25, w.injected, w.contacts / w.injected, w.drag / w.injected,
-              w.fluid / w.injected, w.stored_change, w.max_overlap);
-  std::printf("  residuals / injected: grains %.2e, fluid %.2e, total %.2e (start-up max overlap "
-              "%.4f)\n",
-              grains / w.injected, fluid / w.injected, total / w.injected, start.max_overlap);
+  EXPECT_GT(w.drag, 0.1 * w.injected);  // the fluid matters here
+  EXPECT_GT(w.fluid, 0.1 * w.injected);
+  EXPECT_LT(std::abs(w.grains()), 1e-2);         // exact per kick, O(dt^2) for the contacts
+  EXPECT_LT(std::abs(w.fluid_balance()), 2e-3);  // measured ~1e-4: the one-step lag
+  EXPECT_LT(std::abs(w.total()), 2e-2);          // issue 3: within 2 %
+}
+
+TEST(ViscousShear, InertialPointClosesTheEnergyBalance) {
+  const double eta = 1e-2, rate = 1e-2;  // I/J = 100, I = 0.01, J = 10^-4
+  WetRun run(eta, rate);
+  const Window w = steady_window(run, rate, "inertial point I/J = 100");
+  ASSERT_TRUE(w.finite);
+  EXPECT_LT(w.max_overlap, 0.01);
   EXPECT_GT(w.drag, 0.0);
-  EXPECT_LT(std::abs(grains), 1e-2 * w.injected);
-  // Not asserted: the fluid's own balance (walls -> fluid = Gamma_fluid + fluid -> grains) is
-  // only as good as the convergence of the profile iteration, which with the paper's explicit
-  // averaging is far from converged over this window (fluid_coupling.hpp, profile_gain()).
+  EXPECT_GT(w.fluid, 0.0);
+  EXPECT_LT(std::abs(w.grains()), 2e-2);  // measured ~0.5 %: the contacts' O(dt^2)
+  // The fluid carries little here; its own balance against what it carries:
+  EXPECT_LT(std::abs(w.fluid_balance()) * w.injected,
+            1e-2 * (std::abs(w.fluid_walls) + std::abs(w.to_grains) + w.fluid));
+  EXPECT_LT(std::abs(w.total()), 2e-2);  // issue 3: within 2 %
 }
 
 TEST(ViscousShear, HardCaseEta1000AtTheContactStep) {
@@ -143,9 +180,29 @@ TEST(ViscousShear, HardCaseEta1000AtTheContactStep) {
   ASSERT_TRUE(w.finite);
   EXPECT_LT(w.max_overlap, 0.01);
   EXPECT_GT(w.drag, 0.0);
-  std::printf("hard case, 20000 steps: max overlap %.4f, dissipated: contacts %.3f, drag+A "
-              "%.3f, fluid %.3f of injected\n",
-              w.max_overlap, w.contacts / w.injected, w.drag / w.injected, w.fluid / w.injected);
+  w.print("hard case eta_f = 1000, 20000 steps", 20000 * rate * run.s.dt);
+  EXPECT_LT(std::abs(w.total()), 2e-2);
+}
+
+TEST(ViscousShear, SemiImplicitProfileIsStableWithThePapersSamplingAndAShortMemory) {
+  // 200 steps a solve, 10 in memory: the explicit scheme's ring would need a memory above its
+  // gain ~10^3 here (profile_gain()). The semi-implicit solve stays bounded; its balance is
+  // only transiently off, since the grains follow the fluid within 200 steps (fluid_profile.hpp).
+  const double eta = 10.0, rate = 1e-2;
+  FluidParams fluid;
+  fluid.profile_every = 200;
+  fluid.profile_memory = 10;
+  WetRun run(eta, rate, fluid);
+  std::printf("explicit gain of this cell: %.0f\n", run.pipeline.fluid->profile_gain());
+  EXPECT_GT(run.pipeline.fluid->profile_gain(), 100.0);
+  const long per_strain = std::lround(1.0 / (rate * run.s.dt));
+  const Window start = run_window(run, per_strain / 4);
+  ASSERT_TRUE(start.finite);
+  const Window w = run_window(run, per_strain / 4);
+  ASSERT_TRUE(w.finite);
+  w.print("every 200, memory 10", 0.25);
+  EXPECT_LT(w.max_overlap, 0.01);
+  EXPECT_LT(std::max(start.max_slip, w.max_slip), 1.5);  // |u_f| stays within the walls' range
 }
 
 }  // namespace

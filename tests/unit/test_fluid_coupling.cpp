@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -27,9 +28,11 @@ Scene walled_box(double lx, double shear_rate) {
   return s;
 }
 
-FluidParams fluid_params(double eta, int every, int memory, int n_slabs) {
+FluidParams fluid_params(double eta, int every, int memory, int n_slabs,
+                         ProfileScheme scheme = ProfileScheme::semi_implicit) {
   FluidParams f;
   f.viscosity = eta;
+  f.scheme = scheme;
   f.profile_every = every;
   f.profile_memory = memory;
   f.n_slabs = n_slabs;
@@ -145,57 +148,94 @@ TEST(CoupledStep, LedgerAndVelocitiesMatchTheKernel) {
 TEST(CoupledStep, MomentumGivenToTheGrainsIsTakenFromTheFluid) {
   // A loose sheared cell: contacts, walls and drag. Over one solve of the profile the drag
   // impulse the grains received, measured from their momentum and the other forces, must equal
-  // the ledger's and what the fluid's walls supplied: L_x dt every (tau_top - tau_bottom).
-  CellParams cp;
-  cp.n_grains = 120;
-  cp.seed = 4;
-  Scene s = make_shear_cell(cp);
-  const LudingParams c = luding_from_restitution(1e4, 0.9, 0.4);
-  s.dt = contact_limited_dt(c, cp.d_min, 1.0 / 50);
-  StepPipeline pipeline = scenes::contacts_only(c);
-  s.neighbours.build(s.particles, s.box);
-  start_shear(s, pipeline, 0.05);
-  for (double eta : {0.1, 10.0, 1000.0}) {
-    const int every = 50;
-    pipeline.fluid = make_fluid_coupling(fluid_params(eta, every, 1, 12), DragParams{eta}, s);
-    const Particles& p = s.particles;
-    auto momentum = [&] {
-      double px = 0.0;
-      for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) px += p.mass[i] * p.vx[i];
-      return px;
-    };
-    auto bulk_fx = [&] {
-      double fx = 0.0;
-      for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) fx += s.forces.fx[i];
-      return fx;
-    };
-    // One solve first, so that the measured window runs in a profile that is not Couette.
-    for (int step = 0; step < every; ++step) advance(s, pipeline);
-    const double p0 = momentum();
-    auto bulk_abs = [&] {  // the size of the terms, for the round-off of the sums
-      double a = 0.0;
-      for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
-        a += p.mass[i] * std::abs(p.vx[i]) + s.dt * std::abs(s.forces.fx[i]);
-      return a;
-    };
-    double other = 0.0, ledger = 0.0, scale = 0.0;
-    for (int step = 0; step < every; ++step) {
-      const double f_old = bulk_fx();
-      advance(s, pipeline);
-      other += 0.5 * s.dt * (f_old + bulk_fx());
-      ledger += pipeline.fluid->step_impulse_x();
-      scale += std::abs(pipeline.fluid->step_impulse_x());
+  // the ledger's, and the fluid's walls must supply, L_x dt every (tau_top - tau_bottom), the
+  // loads the solve used: with explicit_paper the ledger itself; with semi_implicit the ledger
+  // plus the linearised response dt sum_kicks (c_i/2) (u_new(y_i) - u_seen_i), replayed here
+  // kick by kick (fluid_profile.hpp).
+  for (ProfileScheme scheme : {ProfileScheme::explicit_paper, ProfileScheme::semi_implicit}) {
+    CellParams cp;
+    cp.n_grains = 120;
+    cp.seed = 4;
+    Scene s = make_shear_cell(cp);
+    const LudingParams c = luding_from_restitution(1e4, 0.9, 0.4);
+    s.dt = contact_limited_dt(c, cp.d_min, 1.0 / 50);
+    StepPipeline pipeline = scenes::contacts_only(c);
+    s.neighbours.build(s.particles, s.box);
+    start_shear(s, pipeline, 0.05);
+    for (double eta : {0.1, 10.0, 1000.0}) {
+      const int every = 50;
+      pipeline.fluid =
+          make_fluid_coupling(fluid_params(eta, every, 1, 12, scheme), DragParams{eta}, s);
+      const FluidCoupling& fluid = *pipeline.fluid;
+      const Particles& p = s.particles;
+      auto momentum = [&] {
+        double px = 0.0;
+        for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) px += p.mass[i] * p.vx[i];
+        return px;
+      };
+      auto bulk_fx = [&] {
+        double fx = 0.0;
+        for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) fx += s.forces.fx[i];
+        return fx;
+      };
+      // One solve first, so that the measured window runs in a profile that is not Couette.
+      for (int step = 0; step < every; ++step) advance(s, pipeline);
+      const double p0 = momentum();
+      auto bulk_abs = [&] {  // the size of the terms, for the round-off of the sums
+        double a = 0.0;
+        for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
+          a += p.mass[i] * std::abs(p.vx[i]) + s.dt * std::abs(s.forces.fx[i]);
+        return a;
+      };
+      // Every recorded kick: grain, reduced height s = (y - y_b)/H and the u_f it felt.
+      struct Kick {
+        std::size_t i;
+        double s, u;
+      };
+      std::vector<Kick> kicks;
+      auto record = [&](const FluidProfile& f) {
+        for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
+          kicks.push_back({i, (p.y[i] - f.node_y(0)) / f.gap(), f.velocity(p.y[i])});
+      };
+      double other = 0.0, ledger = 0.0, scale = 0.0;
+      for (int step = 0; step < every; ++step) {
+        const double f_old = bulk_fx();
+        FluidProfile in_use = fluid.profile();  // the profile of this step's kicks
+        record(in_use);                          // first half kick: start-of-step heights
+        advance(s, pipeline);
+        const Walls& w = s.walls;  // second half kick: the walls and heights after the drift
+        in_use.set_walls(w.bottom.y, w.top.y, w.bottom.vx, w.top.vx);
+        record(in_use);
+        other += 0.5 * s.dt * (f_old + bulk_fx());
+        ledger += fluid.step_impulse_x();
+        scale += std::abs(fluid.step_impulse_x());
+      }
+      const double round_off = 1e-13 * (bulk_abs() * every + scale);
+      ASSERT_EQ(fluid.profile().solves(), 2);
+      const double received = momentum() - p0 - other;
+      const FluidProfile& f = fluid.profile();
+      const double supplied =
+          s.box.lx * s.dt * every * (f.wall_shear_stress_top() - f.wall_shear_stress_bottom());
+      // The loads are small differences of the large terms c_i u (B and C u in the solve): the
+      // round-off scale is their size.
+      double response = 0.0, response_scale = 0.0;
+      if (scheme == ProfileScheme::semi_implicit) {
+        for (const Kick& k : kicks) {
+          const double u_new = f.velocity(f.node_y(0) + k.s * f.gap());
+          const double half_c_dt = 0.5 * fluid.drag_coefficient_of(k.i) * s.dt;
+          response += half_c_dt * (u_new - k.u);
+          response_scale += half_c_dt * (std::abs(u_new) + std::abs(k.u));
+        }
+      }
+      ASSERT_GT(scale, 0.0);
+      EXPECT_NEAR(received, ledger, round_off) << "eta " << eta;
+      EXPECT_NEAR(supplied, ledger + response, 1e-12 * (scale + response_scale))
+          << "eta " << eta;
+      EXPECT_GT(scale, 1e3 * round_off) << "eta " << eta;  // the drag impulse is not round-off
+      if (scheme == ProfileScheme::semi_implicit)
+        std::printf("eta %g: over one solve, deposits %.3e, linearised response %.3e\n", eta,
+                    ledger, response);
     }
-    const double round_off = 1e-13 * (bulk_abs() * every + scale);
-    ASSERT_EQ(pipeline.fluid->profile().solves(), 2);
-    const double received = momentum() - p0 - other;
-    const FluidProfile& f = pipeline.fluid->profile();
-    const double supplied =
-        s.box.lx * s.dt * every * (f.wall_shear_stress_top() - f.wall_shear_stress_bottom());
-    ASSERT_GT(scale, 0.0);
-    EXPECT_NEAR(received, ledger, round_off) << "eta " << eta;
-    EXPECT_NEAR(supplied, ledger, 1e-12 * scale) << "eta " << eta;
-    EXPECT_GT(scale, 1e3 * round_off) << "eta " << eta;  // the drag impulse is not round-off
   }
 }
 
@@ -297,8 +337,9 @@ TEST(CoupledStep, VolumeFractionOfThinSlabsIsAveragedOverOneDiameter) {
 }
 
 TEST(CoupledStep, DryRunIsTheDryStep) {
-  // A dry run has no coupling at all; a nearly inviscid one converges to it. (The profile is
-  // held at Couette: at eta_f -> 0 its iteration needs a long memory, fluid_coupling.hpp.)
+  // A dry run has no coupling at all; a nearly inviscid one converges to it, with the default
+  // profile solved every step (semi_implicit needs no memory at eta_f -> 0, whereas the
+  // explicit iteration's gain does not shrink with eta_f, fluid_coupling.hpp).
   CellParams cp;
   cp.n_grains = 120;
   cp.seed = 8;
@@ -313,8 +354,7 @@ TEST(CoupledStep, DryRunIsTheDryStep) {
     StepPipeline pipeline = scenes::contacts_only(c);
     s.neighbours.build(s.particles, s.box);
     start_shear(s, pipeline, 0.05);
-    pipeline.fluid =
-        make_fluid_coupling(fluid_params(eta, kNever, 1, 10), DragParams{eta}, s);
+    pipeline.fluid = make_fluid_coupling(fluid_params(eta, 1, 1, 10), DragParams{eta}, s);
     EXPECT_EQ(pipeline.fluid == nullptr, eta == 0.0);
     for (int k = 0; k < 2000; ++k) advance(s, pipeline);
     if (eta == 0.0) {

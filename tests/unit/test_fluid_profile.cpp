@@ -1,6 +1,8 @@
 // Unit tests of the fluid profile solver (Supplemental Material, "Solving the two-phase
 // hydrodynamics model"): Couette flow, the analytic double integral of a force density with its
-// convergence order, momentum and energy balance, the memory average, and the sign convention.
+// convergence order, momentum and energy balance, the memory average, the sign convention, and
+// the semi-implicit (Newton) solve: one solve for held grains, convergence where the paper's
+// explicit fixed point diverges, for any memory and any profile_every.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,9 +27,11 @@ constexpr double kEta = 7.0;
 constexpr double kVb = -0.3;
 constexpr double kVt = 0.9;
 
-FluidParams params(int n_slabs, int every = 1, int memory = 1) {
+FluidParams params(int n_slabs, int every = 1, int memory = 1,
+                   ProfileScheme scheme = ProfileScheme::semi_implicit) {
   FluidParams p;
   p.viscosity = kEta;
+  p.scheme = scheme;
   p.profile_every = every;
   p.profile_memory = memory;
   p.n_slabs = n_slabs;
@@ -91,13 +95,36 @@ TEST(FluidProfile, RejectsInconsistentParameters) {
   FluidParams p = params(10);
   p.viscosity = 0.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
+  p = params(-1);
+  EXPECT_THROW(p.validate(), std::invalid_argument);
   p = params(0);
+  p.slab_height = 0.0;
   EXPECT_THROW(p.validate(), std::invalid_argument);
   p = params(10, 0);
   EXPECT_THROW(p.validate(), std::invalid_argument);
   p = params(10, 1, 0);
   EXPECT_THROW(p.validate(), std::invalid_argument);
   EXPECT_THROW(FluidProfile(params(10), kLx, 1.0, 1.0, 0, 0), std::invalid_argument);
+}
+
+TEST(FluidProfile, DefaultsAreTheConvergingSchemeOnSlabsOfAThirdOfD) {
+  const FluidParams d;
+  EXPECT_EQ(d.scheme, ProfileScheme::semi_implicit);
+  EXPECT_EQ(d.profile_every, 1);
+  EXPECT_EQ(d.profile_memory, 1);
+  EXPECT_EQ(d.slabs_for(kH), 63);   // 21 d / (d/3)
+  EXPECT_EQ(d.slabs_for(0.5), 4);   // at least 4
+  FluidParams fixed = d;
+  fixed.n_slabs = 17;
+  EXPECT_EQ(fixed.slabs_for(kH), 17);
+  FluidParams q = d;
+  q.viscosity = kEta;
+  EXPECT_EQ(FluidProfile(q, kLx, kYb, kYt, kVb, kVt).n_slabs(), 63);
+  const FluidParams paper = FluidParams::paper(kEta);  // SM: 200 steps a solve, 10^4 in memory
+  EXPECT_EQ(paper.scheme, ProfileScheme::explicit_paper);
+  EXPECT_EQ(paper.profile_every, 200);
+  EXPECT_EQ(paper.profile_memory, 10000);
+  EXPECT_NO_THROW(paper.validate());
 }
 
 TEST(FluidProfile, SlabOfClampsToTheGap) {
@@ -362,6 +389,243 @@ TEST(FluidCoupling, FluidIsSlowedTowardsGrainsAtRest) {
   EXPECT_LT(err, 1e-4);
   EXPECT_NEAR(f.velocity(0.5 * (kYb + kYt)), std::sinh(1.0) / std::sinh(2.0), 1e-4);
   EXPECT_LT(f.velocity(0.5 * (kYb + kYt)), 0.5);  // slower than Couette
+}
+
+/// A deterministic scatter of "grains": heights inside (and a few outside) the gap, forces,
+/// drag coefficients and the fluid velocity each saw.
+struct Grain {
+  double y, fx, c, u_seen;
+};
+std::vector<Grain> scatter(int count, double c_scale) {
+  std::vector<Grain> g;
+  for (int i = 0; i < count; ++i) {
+    const double s = std::fmod(0.618034 * i + 0.1, 1.0) * 1.1 - 0.05;  // some outside [0, 1]
+    g.push_back({kYb + kH * s, 0.3 * std::sin(2.1 * i) + 0.02, c_scale * (1.0 + std::cos(i)),
+                 0.4 * std::cos(0.7 * i)});
+  }
+  return g;
+}
+/// deposit_at() for a grain at height y, with the slab coordinate clamped to the gap.
+void deposit_grain(FluidProfile& f, const Grain& g) {
+  const double t = std::clamp((g.y - kYb) / f.slab_width(), 0.0, double(f.n_slabs()));
+  const int slab = std::min(static_cast<int>(t), f.n_slabs() - 1);
+  f.deposit_at(slab, t - slab, g.fx, g.c, g.u_seen);
+}
+
+TEST(FluidProfile, PowerToTheGrainsIsClosedAtTheirOwnHeights) {
+  // Loads shared with the interpolation weights: tau_t V_t - tau_b V_b = Gamma_fluid +
+  // sum_i u_f(y_i) f_i / L_x exactly, at any slab width (not only against slab centres).
+  const std::vector<Grain> grains = scatter(300, 0.0);
+  for (ProfileScheme scheme : {ProfileScheme::semi_implicit, ProfileScheme::explicit_paper}) {
+    for (int n : {1, 3, 7, 40}) {
+      FluidProfile f(params(n, 1, 1, scheme), kLx, kYb, kYt, kVb, kVt);
+      double total = 0.0;
+      for (const Grain& g : grains) {
+        f.deposit(g.y, g.fx);
+        total += g.fx;
+      }
+      ASSERT_TRUE(f.end_step());
+      double to_grains = 0.0;
+      for (const Grain& g : grains) to_grains += f.velocity(g.y) * g.fx / kLx;
+      const double wall = f.wall_shear_stress_top() * kVt - f.wall_shear_stress_bottom() * kVb;
+      EXPECT_NEAR(wall, f.dissipated_power() + to_grains, 1e-13) << n << " slabs";
+      EXPECT_NEAR(f.wall_shear_stress_top() - f.wall_shear_stress_bottom(), total / kLx, 1e-14);
+    }
+  }
+}
+
+TEST(FluidProfile, WithoutDragTheTwoSchemesSolveTheSameProfile) {
+  const Forcing forcing = sinusoidal(0.02, -0.015);
+  FluidProfile a(params(32, 2, 3), kLx, kYb, kYt, kVb, kVt);
+  FluidProfile b(params(32, 2, 3, ProfileScheme::explicit_paper), kLx, kYb, kYt, kVb, kVt);
+  for (int step = 0; step < 10; ++step) {
+    deposit_density(a, forcing);
+    deposit_density(b, forcing);
+    a.end_step();
+    b.end_step();
+  }
+  for (int j = 0; j <= 32; ++j)
+    EXPECT_NEAR(a.velocity(a.node_y(j)), b.velocity(b.node_y(j)), 1e-15);
+  EXPECT_NEAR(a.wall_shear_stress_bottom(), b.wall_shear_stress_bottom(), 1e-15);
+  EXPECT_NEAR(a.wall_shear_stress_top(), b.wall_shear_stress_top(), 1e-15);
+}
+
+TEST(FluidProfile, LinearisedLoadsCarryMomentumAndEnergyExactly) {
+  // semi_implicit solves with the loads f_i + c_i (u_new(y_i) - u_seen_i): the walls supply
+  // them and the energy ledger closes with them, exactly. explicit_paper ignores c_i and u_i.
+  const std::vector<Grain> grains = scatter(200, 0.05);
+  for (ProfileScheme scheme : {ProfileScheme::semi_implicit, ProfileScheme::explicit_paper}) {
+    for (int n : {1, 5, 24}) {
+      FluidProfile f(params(n, 1, 1, scheme), kLx, kYb, kYt, kVb, kVt);
+      for (const Grain& g : grains) deposit_grain(f, g);
+      ASSERT_TRUE(f.end_step());
+      const bool newton = scheme == ProfileScheme::semi_implicit;
+      double load = 0.0, to_grains = 0.0;
+      for (const Grain& g : grains) {
+        const double u = f.velocity(g.y);
+        const double q = g.fx + (newton ? g.c * (u - g.u_seen) : 0.0);
+        load += q / kLx;
+        to_grains += u * q / kLx;
+      }
+      EXPECT_NEAR(f.last_total_load(), load, 1e-14) << n << " slabs";
+      EXPECT_NEAR(f.wall_shear_stress_top() - f.wall_shear_stress_bottom(), load, 1e-14);
+      const double wall = f.wall_shear_stress_top() * kVt - f.wall_shear_stress_bottom() * kVb;
+      EXPECT_NEAR(wall, f.dissipated_power() + to_grains, 1e-13) << n << " slabs";
+    }
+  }
+}
+
+/// A bed of grains held at rest, one per slab at the slab centre, each with drag coefficient
+/// c = eta kappa^2 L_x dy (Brinkman length 1/kappa): it feels c (u_f - 0), and returns the
+/// deviation max |u - u_ref| at the nodes. Runs `solves` solves of profile_every steps.
+struct HeldBed {
+  FluidProfile f;
+  double c;
+  HeldBed(const FluidParams& p, double kappa)
+      : f(p, kLx, kYb, kYt, 0.0, 1.0), c(kEta * kappa * kappa * kLx * f.slab_width()) {}
+  void step() {
+    for (int j = 0; j < f.n_slabs(); ++j) {
+      const double u = f.velocity(f.node_y(j) + 0.5 * f.slab_width());
+      f.deposit_at(j, 0.5, c * (u - 0.0), c, u);
+    }
+    f.end_step();
+  }
+  std::vector<double> nodes() const {
+    std::vector<double> u;
+    for (int j = 0; j <= f.n_slabs(); ++j) u.push_back(f.velocity(f.node_y(j)));
+    return u;
+  }
+};
+double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+TEST(FluidProfile, SemiImplicitConvergesInOneSolveForHeldGrains) {
+  // Brinkman bed with a Brinkman length H/20: the explicit gain G = (kappa H/pi)^2 ~ 40. Held
+  // grains respond with exactly their drag coefficients, so the first solve is the fixed point.
+  constexpr int kN = 128;
+  const double kappa = 20.0 / kH;
+  HeldBed bed(params(kN), kappa);
+  const std::vector<double> start = bed.nodes();
+  std::vector<std::vector<double>> solves;
+  for (int k = 0; k < 6; ++k) {
+    bed.step();
+    solves.push_back(bed.nodes());
+  }
+  const std::vector<double>& fixed_point = solves.back();
+  const double first = max_diff(solves[0], fixed_point), moved = max_diff(start, fixed_point);
+  std::printf("[ held bed ] Couette -> fixed point %.3f; after 1 solve %.2e, 2 solves %.2e\n",
+              moved, first, max_diff(solves[1], fixed_point));
+  EXPECT_LT(first, 1e-13 * moved);
+  double err = 0.0;
+  for (int j = 0; j <= kN; ++j) {
+    const double yp = bed.f.node_y(j) - kYb;
+    err = std::max(err, std::abs(fixed_point[j] - std::sinh(kappa * yp) / std::sinh(kappa * kH)));
+  }
+  std::printf("[ held bed ] max |u - Brinkman| = %.2e (kappa dy = %.3f)\n", err, kappa * kH / kN);
+  EXPECT_LT(err, 2e-3);  // the discretisation, O((kappa dy)^2)
+}
+
+TEST(FluidProfile, ExplicitSchemeNeedsAMemoryAboveTheGain) {
+  // The same bed with the paper's fixed point: the gain G ~ 40 makes memories below it diverge
+  // and a longer one converge only slowly, ringing (fluid_profile.hpp).
+  constexpr int kN = 64;
+  const double kappa = 20.0 / kH;
+  HeldBed reference(params(kN), kappa);
+  reference.step();
+  const std::vector<double> fixed_point = reference.nodes();
+  for (int memory : {1, 10, 200}) {
+    HeldBed bed(params(kN, 1, memory, ProfileScheme::explicit_paper), kappa);
+    double worst = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      bed.step();
+      worst = std::max(worst, max_diff(bed.nodes(), fixed_point));
+      if (!(worst < 1e6)) break;
+    }
+    const double last = max_diff(bed.nodes(), fixed_point);
+    std::printf("[ explicit ] memory %3d: after 400 solves max |u - u*| = %.2e (worst %.2e)\n",
+                memory, last, worst);
+    if (memory < 40)
+      EXPECT_FALSE(worst < 1e3) << "memory " << memory;  // diverges
+    else
+      EXPECT_GT(last, 1e-3) << "memory " << memory;  // not converged after 2 memories
+  }
+}
+
+TEST(FluidProfile, SemiImplicitIsStableForAnyMemoryAndProfileEvery) {
+  // Held grains with an explicit gain ~ 10^3 and a Brinkman length of half a slab: each solve
+  // is the fixed point, so the profile in use reaches it after exactly profile_memory solves,
+  // moving linearly from Couette and never overshooting, for any memory and profile_every.
+  constexpr int kN = 48;
+  const double kappa = 100.0 / kH;
+  HeldBed reference(params(kN), kappa);
+  reference.step();
+  const std::vector<double> fixed_point = reference.nodes();
+  for (int memory : {1, 3, 50}) {
+    for (int every : {1, 4}) {
+      HeldBed bed(params(kN, every, memory), kappa);
+      const std::vector<double> start = bed.nodes();  // Couette
+      const double d0 = max_diff(start, fixed_point);
+      for (int k = 1; k <= memory + 2; ++k) {
+        for (int s = 0; s < every; ++s) bed.step();
+        const double w = std::min(k, memory) / static_cast<double>(memory);
+        std::vector<double> mix;
+        for (int j = 0; j <= kN; ++j) mix.push_back((1 - w) * start[j] + w * fixed_point[j]);
+        ASSERT_LT(max_diff(bed.nodes(), mix), 1e-12) << "memory " << memory << " every "
+                                                      << every << " solve " << k;
+        ASSERT_LE(max_diff(bed.nodes(), fixed_point), d0 + 1e-12);
+      }
+    }
+  }
+}
+
+TEST(FluidProfile, SemiImplicitConvergesWhenTheGrainsFollowTheFluid) {
+  // Grains that relax towards the fluid (v += beta (u - v) each step, i.e. m = c dt/beta)
+  // respond less than their drag coefficient: each solve then under-corrects, but the coupled
+  // state still contracts, for any memory and profile_every, at the mixture's own rate: the
+  // grains' inertia n m against the fluid's viscosity, (n c/(eta k^2))/beta steps for mode k.
+  // The steady state is Couette with the grains on it. On the way u stays within the walls'
+  // and the grains' velocities up to the overshoot of the consistent drag matrix when the
+  // Brinkman length is below the slab (kappa dy = 3 here; fluid_profile.hpp): < 3 % of V.
+  constexpr int kN = 32;
+  for (double kappa_h : {6.0, 100.0}) {  // explicit gains (kappa H/pi)^2 ~ 3.6 and ~ 10^3
+    const double kappa = kappa_h / kH;
+    for (double beta : {0.05, 1.0}) {
+      for (int memory : {1, 5}) {
+        for (int every : {1, 3}) {
+          FluidProfile f(params(kN, every, memory), kLx, kYb, kYt, kVb, kVt);
+          const double c = kEta * kappa * kappa * kLx * f.slab_width();
+          std::vector<double> v(kN, 0.0);  // grains start at rest
+          double first = 0.0, last = 0.0;
+          for (int step = 0; step < 4000; ++step) {
+            double err = 0.0;
+            for (int j = 0; j < kN; ++j) {
+              const double y = f.node_y(j) + 0.5 * f.slab_width();
+              const double u = f.velocity(y);
+              const double slack = (kappa_h < 10.0 ? 1e-12 : 0.03) * (kVt - kVb);
+              ASSERT_GE(u, kVb - slack);  // grains start at 0, inside [kVb, kVt]
+              ASSERT_LE(u, kVt + slack);
+              err = std::max({err, std::abs(u - couette(y)), std::abs(v[j] - couette(y))});
+              f.deposit_at(j, 0.5, c * (u - v[j]), c, u);
+              v[j] += beta * (u - v[j]);
+            }
+            f.end_step();
+            if (step == 0) first = err;
+            ASSERT_TRUE(std::isfinite(err));
+            last = err;
+          }
+          // Slowest mode: (kappa H/pi)^2/beta ~ 72 steps for kappa H = 6, beta = 0.05.
+          if (kappa_h < 10.0)
+            EXPECT_LT(last, 1e-9 * first) << "beta " << beta << " memory " << memory
+                                          << " every " << every;
+          else
+            EXPECT_LT(last, first) << "beta " << beta << " memory " << memory;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace
