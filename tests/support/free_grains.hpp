@@ -23,6 +23,16 @@ inline void finish(Scene& s, StepPipeline& pipeline) {
   compute_forces(s, pipeline);
 }
 
+/// Elastic frictionless contacts (e = 1, mu_p = 0): energy is conserved.
+inline LudingParams elastic(double kn) {
+  LudingParams c;
+  c.kn = kn;
+  c.kt = 0.5 * kn;
+  c.beta_n = c.beta_t = 0.0;
+  c.mu_p = 0.0;
+  return c;
+}
+
 inline StepPipeline contacts_only(const LudingParams& c) {
   StepPipeline p;
   p.add(std::make_unique<ContactForces>(c));

@@ -41,14 +41,6 @@ FluidParams fluid_params(double eta, int every, int memory, int n_slabs,
 
 constexpr int kNever = 1 << 30;  // profile_every that never solves: the fluid stays Couette
 
-LudingParams elastic(double kn) {
-  LudingParams c;
-  c.kn = kn;
-  c.kt = 0.5 * kn;
-  c.beta_n = c.beta_t = 0.0;
-  c.mu_p = 0.0;
-  return c;
-}
 
 TEST(CoupledStep, FreeGrainRelaxesAtTheDragRateFarBeyondTheExplicitLimit) {
   const double eta = 1000.0, u_wall = 0.5;
@@ -245,7 +237,7 @@ TEST(CoupledStep, DragAddsNoStabilityLimitToAContact) {
   // Here omega_0 dt = 1.8 for the pair, at every viscosity up to far beyond the explicit limit.
   // No blow-up: the energy stays below Verlet's dry bound 1/(1 - (omega_0 dt/2)^2) = 5.3 times
   // the initial, and the contact opens (overdamped, it creeps open: overlap 0.05 -> < 0.01).
-  const LudingParams c = elastic(1e4);
+  const LudingParams c = scenes::elastic(1e4);
   for (double eta : {0.0, 0.1, 1.0, 10.0, 100.0, 1e3, 1e4}) {
     Scene s = walled_box(30.0, 0.0);
     s.particles.add(15.0, 5.0, 0.5, Kind::bulk);

@@ -11,14 +11,6 @@
 using namespace densus;
 
 namespace {
-LudingParams elastic(double kn) {
-  LudingParams c;
-  c.kn = kn;
-  c.kt = 0.5 * kn;
-  c.beta_n = c.beta_t = 0.0;
-  c.mu_p = 0.0;
-  return c;
-}
 
 /// A dense gas of grains between two walls, confined by the pressure on the top wall.
 Scene confined_gas(std::uint64_t seed) {
@@ -39,7 +31,7 @@ double total_energy(const Scene& s, const LudingParams& c) {
 }  // namespace
 
 TEST(Integrator, ElasticFrictionlessConservesEnergy) {
-  const LudingParams c = elastic(1e4);
+  const LudingParams c = scenes::elastic(1e4);
   Scene s = confined_gas(11);
   s.dt = contact_limited_dt(c, 0.5, 1.0 / 50);
   StepPipeline pipeline = scenes::contacts_only(c);
@@ -63,7 +55,7 @@ TEST(Integrator, ElasticFrictionlessConservesEnergy) {
 
 TEST(Integrator, SecondOrderInTimeStep) {
   // Same initial state, integrated to the same time with dt, dt/2, dt/4 and a fine reference.
-  const LudingParams c = elastic(1e3);
+  const LudingParams c = scenes::elastic(1e3);
   auto run = [&](double dt, double t_end) {
     Scene s = scenes::free_grains(50.0);
     Rng rng(5);
