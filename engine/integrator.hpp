@@ -29,7 +29,8 @@
 // (1 + E)/2, hence stability for omega_0 dt < 2 sqrt(x coth x), a bound that is >= 2 and grows
 // with x: the drag only widens the contact limit (tests/unit/test_fluid_coupling.cpp runs
 // omega_0 dt = 1.8 up to 1000 x the explicit drag limit). The convergence of the fluid profile's
-// fixed-point iteration is a separate matter, set by its memory, not by dt (fluid_coupling.hpp).
+// fixed-point iteration is a separate matter: the default semi-implicit solve contracts for any
+// viscosity and averaging; the paper's explicit scheme rings (fluid_profile.hpp).
 //
 // Energy ledger (whole cell, per unit length along z), read after each step:
 //   injected_power = -(F_bottom V_bottom + F_top V_top) - P L_x v_y^top    walls and load on grains
@@ -40,7 +41,7 @@
 //   stored         = kinetic (grains) + contact elastic + M (v_y^top)^2/2
 //                    (not P L_x y_top: the load's work is already in injected_power)
 //   d stored/dt    = injected_power - dissipated, up to the step's O(dt^2) error and the fluid's
-//                    own balance, which holds for a converged profile (fluid_coupling.hpp).
+//                    own balance, exact per solve with the semi-implicit profile (fluid_profile.hpp).
 // Split: grains  injected - wall_power + to_grain_power = power[...] + drag_power + d stored/dt
 //        fluid   wall_power = fluid_power + to_grain_power      (FluidCoupling accessors)
 #include <memory>
