@@ -41,6 +41,7 @@ void FluidCoupling::sync_walls(const Scene& s) {
   const Walls& w = s.walls;
   profile_.set_walls(w.bottom.y, w.top.y, w.bottom.vx, w.top.vx);
   cache_profile();
+  dilation_rate_ = follow_dilation_ ? w.top.vy / w.gap() : 0.0;
 }
 
 void FluidCoupling::reset_to_couette() {
@@ -139,7 +140,8 @@ void FluidCoupling::kick_grains(Scene& s) {
     const int slab = std::min(static_cast<int>(t), n - 1);
     const double frac = t - slab;
     const double u = node_u_[slab] + frac * (node_u_[slab + 1] - node_u_[slab]);
-    const double sx = u - p.vx[i], sy = -p.vy[i];  // slip; the fluid has u_y = 0
+    // Slip; the fluid has u_y = 0 (or the affine dilation, see set_follow_dilation).
+    const double sx = u - p.vx[i], sy = dilation_rate_ * (p.y[i] - y_bottom_) - p.vy[i];
     const double fx = f.fx[i], fy = f.fy[i];
     if constexpr (Record) {
       const double jx = sx * g.j_slip + fx * g.j_force;

@@ -140,6 +140,13 @@ class FluidCoupling {
   /// Drops the profile's memory: u_f becomes linear Couette (e.g. when a run continues from
   /// another point).
   void reset_to_couette();
+  /// Preparation only (run protocol, dilation_strain): with on, the drag's vertical slip is
+  /// taken against the affine dilation of the cell, u_y = v_y^top (y - y_bottom)/H, instead of
+  /// u_y = 0. The paper's one-dimensional fluid resists every change of the gap with the drag
+  /// of all the grains, so a sheared packing reaches its steady gap only on the Darcy time
+  /// ~ eta_f N H/L_x (~10^2 strains for N = 1000 at J ~ 0.1); following the dilation removes
+  /// that one mode's resistance and nothing else. The ledger is not closed while on.
+  void set_follow_dilation(bool on) { follow_dilation_ = on; }
   const DragParams& drag_params() const { return drag_; }
   /// phi per slab of the profile, from the last refresh.
   const std::vector<double>& volume_fraction() const { return phi_; }
@@ -170,6 +177,8 @@ class FluidCoupling {
   std::vector<GrainKick> grain_;
   std::vector<double> node_u_;  ///< u_f at the profile's nodes, from cache_profile()
   double y_bottom_ = 0.0, slabs_per_height_ = 0.0;
+  bool follow_dilation_ = false;
+  double dilation_rate_ = 0.0;  ///< v_y^top / H while following the dilation, else 0
   int capped_ = 0;
   int refresh_every_, steps_since_refresh_ = 0;
   double h_ = -1.0;  ///< half step of the coefficients (-1: none yet)

@@ -116,4 +116,16 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate) {
   compute_forces(s, pipeline);
 }
 
+std::int64_t relax_dilation(Scene& s, StepPipeline& pipeline, double strain) {
+  if (!pipeline.fluid || strain <= 0.0) return 0;
+  const std::int64_t step0 = s.step;
+  const double end = s.strain + strain;
+  pipeline.fluid->set_follow_dilation(true);
+  pipeline.fluid->sync_walls(s);
+  while (s.strain < end) advance(s, pipeline);
+  pipeline.fluid->set_follow_dilation(false);
+  pipeline.fluid->sync_walls(s);
+  return s.step - step0;
+}
+
 }  // namespace densus

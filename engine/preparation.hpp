@@ -32,5 +32,10 @@ Scene make_shear_cell(const CellParams& params);
 double compress_to_jammed(Scene& s, StepPipeline& pipeline, const CompressParams& params);
 /// Imposes the shear rate and sets every bulk grain on the affine profile.
 void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate);
+/// Shears for `strain` with the drag's vertical slip taken against the cell's affine dilation
+/// (FluidCoupling::set_follow_dilation), so that the gap reaches its steady value at the
+/// grains' own rate rather than the Darcy rate of the paper's fluid; then restores the paper's
+/// drag. Does nothing when dry. Returns the number of steps.
+std::int64_t relax_dilation(Scene& s, StepPipeline& pipeline, double strain);
 
 }  // namespace densus

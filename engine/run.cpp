@@ -296,6 +296,9 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
   // A continued point resets its grains to the new affine profile: otherwise the mean flow
   // takes > 100 strains to follow the new wall speed (PHYSICS-NOTES, pitfalls).
   start_shear(e.scene, e.pipeline, shear_rate);
+  // The gap first follows the shear's dilatancy freely (preparation.hpp), so that the samples
+  // do not open on a Darcy transient of many strains.
+  relax_dilation(e.scene, e.pipeline, p.dilation_strain);
   loop["strain0"] = e.scene.strain;
   loop["step0"] = static_cast<double>(e.scene.step);
   loop["next_sample"] = e.scene.strain + p.sample_strain;

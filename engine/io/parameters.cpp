@@ -50,6 +50,9 @@ const std::vector<Row>& rows() {
        &RunParams::lubrication},
       {{"lubrication_delta", "d", "regularisation length of the films"},
        &RunParams::lubrication_delta},
+      {{"dilation_strain", "1",
+        "strain sheared before measuring, fluid following the gap's dilation; 0 = none"},
+       &RunParams::dilation_strain},
       {{"strain", "1", "strain cap after the start of shear"}, &RunParams::strain},
       {{"sample_strain", "1", "strain between two samples of the time series"},
        &RunParams::sample_strain},
@@ -182,6 +185,8 @@ void validate(const RunParams& p) {
   require(p.stokes_size_factor == 0 || p.stokes_size_factor == 1, "stokes_size_factor",
           "must be 0 or 1");
   require(p.strain > 0.0, "strain", "must be > 0");
+  require(p.dilation_strain >= 0.0 && std::isfinite(p.dilation_strain), "dilation_strain",
+          "must be finite and >= 0");
   require(p.sample_strain > 0.0 && p.sample_strain <= p.strain, "sample_strain",
           "must lie in (0, strain]");
   require(p.lubrication == 0 || p.lubrication == 1, "lubrication", "must be 0 or 1");

@@ -36,6 +36,7 @@ struct RunParams {
   double alpha = 1.0;        ///< used only to form K = J + alpha I^2 (set by the campaign)
   double band_margin = 5.0;  ///< central band: this far from each wall's grain line [d]
   // The protocol.
+  double dilation_strain = 0.5;  ///< sheared first, fluid following the dilation (no samples)
   double strain = 2.0;  ///< strain cap after the start of shear
   double sample_strain = 0.01;
   double target_mu_err = 0.0;   ///< stop when stderr(mu) <= this (and phi's); 0 = run to cap
