@@ -68,9 +68,12 @@ double Lubrication::sweep(Scene& s, double h, bool forward) {
     p.vx[j] -= wj * jx;
     p.vy[j] -= wj * jy;
     p.omega[j] -= ij * rj * jt;
-    if (!bi) injected_ -= jx * p.vx[i] + jy * p.vy[i];
-    if (!bj) injected_ += jx * p.vx[j] + jy * p.vy[j];
-    // The top wall's body takes the y-impulse on its grains (momentum conservation).
+    // Walls: the pair map holds a wall grain fixed, so the bulk grain gains -D plus the work
+    // of the wall's velocity. Along x that velocity is imposed: work fed from outside. Along y
+    // the top wall is a free body that takes the impulse (momentum conservation), and its
+    // kinetic energy, in the ledger's stored energy, pays for that work (up to jy^2/2M).
+    if (!bi) injected_ -= jx * p.vx[i];
+    if (!bj) injected_ += jx * p.vx[j];
     if (p.kind[i] == Kind::top_wall) s.walls.top.vy += top_inv_mass * jy;
     if (p.kind[j] == Kind::top_wall) s.walls.top.vy -= top_inv_mass * jy;
     impulse_n_[k] += jn;

@@ -52,7 +52,8 @@ class Lubrication {
   const std::vector<double>& impulse_t() const { return impulse_t_; }
   /// Number of pairs inside the cutoff at the last step.
   std::size_t active_pairs() const { return active_; }
-  /// Energy the walls fed through films in the last step: -(impulse on wall grain . v_wall).
+  /// Energy the walls fed through films in the last step along their imposed x-velocity,
+  /// -(x-impulse on wall grain) v_wall (the y-work is the top wall's own kinetic energy).
   double injected_energy() const { return injected_; }
 
  private:

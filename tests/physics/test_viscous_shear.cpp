@@ -45,11 +45,13 @@ const Scene& jammed_cell() {
 struct WetRun {
   Scene s;
   StepPipeline pipeline;
-  WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}) : s(jammed_cell()) {
+  WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}, bool films = false)
+      : s(jammed_cell()) {
     pipeline.add(std::make_unique<ContactForces>(kContacts));
     start_shear(s, pipeline, shear_rate);
     fluid.viscosity = eta;
     pipeline.fluid = make_fluid_coupling(fluid, DragParams{eta}, s);
+    if (films) pipeline.lubrication = std::make_unique<Lubrication>(LubricationParams{eta});
     compute_forces(s, pipeline);
   }
   const ContactForces& contacts() const { return *pipeline.find<ContactForces>(); }
@@ -73,6 +75,7 @@ struct WetRun {
 /// Time integrals of the ledger over a window (integrator.hpp, fluid_coupling.hpp).
 struct Window {
   double injected = 0, contacts = 0, drag = 0, fluid = 0, fluid_walls = 0, to_grains = 0;
+  double films = 0;  ///< Gamma_lubr (0 without lubrication)
   double stored_change = 0, max_overlap = 0, max_slip = 0;
   bool finite = true;
   /// The three balances, as fractions of the injected energy:
@@ -80,15 +83,18 @@ struct Window {
   /// fluid:  walls -> fluid = Gamma_fluid + fluid -> grains;
   /// total:  all walls = contacts + drag + Gamma_fluid + stored (their sum).
   double grains() const {
-    return (injected - fluid_walls + to_grains - contacts - drag - stored_change) / injected;
+    return (injected - fluid_walls + to_grains - contacts - drag - films - stored_change) /
+           injected;
   }
   double fluid_balance() const { return (fluid_walls - fluid - to_grains) / injected; }
-  double total() const { return (injected - contacts - drag - fluid - stored_change) / injected; }
+  double total() const {
+    return (injected - contacts - drag - films - fluid - stored_change) / injected;
+  }
   void print(const char* name, double strain) const {
     std::printf("%s, %.3g strain: injected %.4g; dissipated: contacts %.3f, drag+A %.3f, fluid "
-                "%.3f; stored change %.3g; max overlap %.4f\n",
+                "%.3f, films %.3f; stored change %.3g; max overlap %.4f\n",
                 name, strain, injected, contacts / injected, drag / injected, fluid / injected,
-                stored_change, max_overlap);
+                films / injected, stored_change, max_overlap);
     std::printf("  residuals / injected: grains %+.2e, fluid %+.2e, TOTAL %+.2e\n", grains(),
                 fluid_balance(), total());
   }
@@ -105,6 +111,7 @@ Window run_window(WetRun& run, long steps) {
     w.contacts += run.pipeline.power[0] * s.dt;
     w.drag += run.pipeline.drag_power * s.dt;
     w.fluid += run.pipeline.fluid_power * s.dt;
+    w.films += run.pipeline.lubrication_power * s.dt;
     w.fluid_walls += f.wall_power(s) * s.dt;
     w.to_grains += f.to_grain_power() * s.dt;
     w.max_overlap = std::max(w.max_overlap, run.contacts().max_relative_overlap);
@@ -162,6 +169,26 @@ TEST(ViscousShear, InertialPointClosesTheEnergyBalance) {
   // The fluid carries little here; its own balance against what it carries:
   EXPECT_LT(std::abs(w.fluid_balance()) * w.injected,
             1e-2 * (std::abs(w.fluid_walls) + std::abs(w.to_grains) + w.fluid));
+  EXPECT_LT(std::abs(w.total()), 2e-2);  // issue 3: within 2 %
+}
+
+TEST(ViscousShear, ViscousPointWithFilmsClosesTheEnergyBalance) {
+  const double eta = 10.0, rate = 1e-2;  // I/J = 0.1
+  WetRun run(eta, rate, FluidParams{}, true);
+  const Window w = steady_window(run, rate, "viscous point with films, I/J = 0.1");
+  ASSERT_TRUE(w.finite);
+  EXPECT_GT(w.films, 0.01 * w.injected);  // the films matter here
+  EXPECT_LT(std::abs(w.grains()), 2e-2);
+  EXPECT_LT(std::abs(w.total()), 2e-2);  // issue 3: within 2 %
+}
+
+TEST(ViscousShear, InertialPointWithFilmsClosesTheEnergyBalance) {
+  const double eta = 1e-2, rate = 1e-2;  // I/J = 100
+  WetRun run(eta, rate, FluidParams{}, true);
+  const Window w = steady_window(run, rate, "inertial point with films, I/J = 100");
+  ASSERT_TRUE(w.finite);
+  EXPECT_GT(w.films, 0.0);
+  EXPECT_LT(std::abs(w.grains()), 2e-2);
   EXPECT_LT(std::abs(w.total()), 2e-2);  // issue 3: within 2 %
 }
 
