@@ -53,8 +53,12 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
   const std::size_t n = points.size();
   if (fit_K.fit.residuals.size() != 2 * n)
     throw FitError("collapse test: the fit in K was made on other points");
-  const MasterCurveFit fit_J = fit_master_curves(points, Scaling::J_only, options);
-  const MasterCurveFit fit_I = fit_master_curves(points, Scaling::I_only, options);
+  // The alternatives serve only through their chi2: a constant they leave undetermined (a
+  // single-regime law that cannot bend where the data bend) is noted, not fatal.
+  NllsOptions alternative = options;
+  alternative.chi2_only = true;
+  const MasterCurveFit fit_J = fit_master_curves(points, Scaling::J_only, alternative);
+  const MasterCurveFit fit_I = fit_master_curves(points, Scaling::I_only, alternative);
 
   CollapseReport rep;
   rep.criterion = criterion;
@@ -116,6 +120,11 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
     << criterion.max_chi2_red << "; (c) chi2_red(K) / min(chi2_red(J) = " << rep.chi2_red_J
     << ", chi2_red(I) = " << rep.chi2_red_I << ") = " << rep.chi2_red_K / best_alternative
     << (better_ok ? " <= " : " NOT <= ") << criterion.max_ratio_to_alternatives;
+  for (const MasterCurveFit* alt : {&fit_J, &fit_I}) {
+    if (!alt->fit.converged) v << "; " << scaling_name(alt->scaling) << " fit not converged";
+    for (const std::string& name : alt->fit.undetermined)
+      v << "; " << scaling_name(alt->scaling) << " leaves " << name << " undetermined";
+  }
   rep.verdict = v.str();
   return rep;
 }

@@ -60,7 +60,7 @@ struct CollapseReport {
 };
 
 /// Runs the collapse test; `fit_K` is the global fit in K of the same points. Fits the two
-/// alternatives itself; throws FitError if either cannot be fitted.
+/// alternatives itself (their undetermined constants are noted in the verdict).
 CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit_K,
                              const CollapseCriterion& criterion = {},
                              const NllsOptions& options = {});

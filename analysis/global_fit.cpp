@@ -106,7 +106,7 @@ MasterCurveFit fit_master_curves(const FlowPoints& pts, Scaling scaling,
   MasterCurveFit result;
   result.scaling = scaling;
   result.fit = solve_nlls(pb, options);
-  expect_converged(result.fit);
+  if (!options.chi2_only) expect_converged(result.fit);
   result.constants = unpack(scaling, result.fit.params);
   return result;
 }

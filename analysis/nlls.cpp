@@ -216,9 +216,14 @@ NllsResult solve_nlls(const NllsProblem& pb, const NllsOptions& options) {
       r.covariance[i * p + j] = r.covariance_scale * gsl_matrix_get(covar.get(), i, j);
   for (std::size_t i = 0; i < p; ++i) {
     const double var = r.covariance[i * p + i];
-    if (!(var > 0.0) || !std::isfinite(var))
-      throw FitError(pb.what + ": parameter " + pb.names[i] +
-                     " is not determined by the data (singular J^T J)");
+    if (!(var > 0.0) || !std::isfinite(var)) {
+      if (!options.chi2_only)
+        throw FitError(pb.what + ": parameter " + pb.names[i] +
+                       " is not determined by the data (singular J^T J)");
+      r.undetermined.push_back(pb.names[i]);
+      r.stderrs[i] = 0.0;
+      continue;
+    }
     r.stderrs[i] = std::sqrt(var);
   }
   return r;

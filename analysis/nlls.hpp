@@ -51,6 +51,11 @@ struct NllsOptions {
   double xtol = 1e-10;  ///< relative step size test (GSL xtol)
   double gtol = 1e-10;  ///< scaled gradient test (GSL gtol)
   CovarianceScaling scaling = CovarianceScaling::when_chi2_red_above_one;
+  /// For a fit whose chi2 alone is used (the collapse test's single-regime alternatives): a
+  /// parameter the data leave undetermined, or a fit stopped in a flat valley, is recorded
+  /// (NllsResult::undetermined, converged) instead of thrown. chi2 is then that of the best
+  /// point reached, an upper bound of the minimum.
+  bool chi2_only = false;
 };
 
 struct NllsResult {
@@ -68,6 +73,8 @@ struct NllsResult {
   bool converged = false;
   std::string status;  ///< GSL's message and the stopping test that fired
   std::size_t iterations = 0;
+  /// Parameters the data do not determine (only with NllsOptions::chi2_only; stderr 0).
+  std::vector<std::string> undetermined;
 
   std::size_t index(std::string_view name) const;  ///< throws std::out_of_range
   double value(std::string_view name) const { return params[index(name)]; }

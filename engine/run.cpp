@@ -89,6 +89,11 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
   h5.attr("/run", "particle_steps_per_second", r.particle_steps_per_second);
   h5.attr("/resolved", "drag_size_factor",
           std::string(p.stokes_size_factor ? "stokes: 3 pi eta d_i" : "paper: 3 pi eta"));
+  if (pipeline.fluid)
+    h5.attr("/resolved", "profile_scheme",
+            std::string(pipeline.fluid->profile().scheme() == ProfileScheme::semi_implicit
+                            ? "semi_implicit"
+                            : "explicit_paper"));
   for (const auto& [name, values] : r.series.columns()) {
     h5.dataset("timeseries/" + name, values);
     h5.attr("timeseries/" + name, "doc", TimeSeries::doc(name));
@@ -197,6 +202,11 @@ Summary point_summary(const BandObserver& band, const TimeSeries& ts, double vis
     });
     if (eta > 0.0)
       out.values["stokes_number"] = derived_average({rate}, [eta](auto& m) { return m[0] / eta; });
+    if (band.series.count("fluid_shear_stress")) {  // the fluid's share of the shear stress
+      const auto tau_f = tail(band.series.at("fluid_shear_stress"), first);
+      out.values["fluid_stress_share"] =
+          derived_average({tau_f, tau}, [](auto& m) { return m[0] / (m[0] + m[1]); });
+    }
   }
   // The wall and ledger series, cut at the same strain.
   std::size_t from = 0;
@@ -355,6 +365,7 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
       if (band_step) {
         if (e.pipeline.lubrication) film_forces(*e.pipeline.lubrication, s, film_pairs);
         band.sample(s, contacts.pairs(), extra);
+        if (e.pipeline.fluid) band.sample_fluid(s, e.pipeline.fluid->profile());
       }
       if (s.strain < loop["next_sample"]) continue;
       check_state(p.output, s, contacts);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/contact_forces.hpp"
+#include "engine/fluid_profile.hpp"
 #include "engine/observers/band_geometry.hpp"
 #include "engine/scene.hpp"
 
@@ -68,6 +69,8 @@ const std::map<std::string, std::string>& BandObserver::docs() {
       {"pressure_contact", "contact part of P^p (segment shares in the band) [P]"},
       {"shear_stress_kinetic", "kinetic part of tau^p: -sum m v'_x v'_y / (L_x h_b) [P]"},
       {"shear_stress_contact", "contact part of tau^p [P]"},
+      {"fluid_shear_stress", "tau^f = eta_f (u_f(y1) - u_f(y0)) / h_b, the fluid's own shear "
+                             "stress over the band (only with a fluid) [P]"},
   };
   return d;
 }
@@ -102,6 +105,13 @@ const std::map<std::string, std::string>& BandObserver::profile_docs() {
 
 void BandObserver::sample(const Scene& s, const ContactForces& contacts) {
   sample(s, contacts.pairs(), {});
+}
+
+void BandObserver::sample_fluid(const Scene& s, const FluidProfile& profile) {
+  const double y0 = s.walls.bottom.y + params_.margin, y1 = s.walls.top.y - params_.margin;
+  series["fluid_shear_stress"].push_back(params_.viscosity *
+                                         (profile.velocity(y1) - profile.velocity(y0)) /
+                                         (y1 - y0));
 }
 
 void BandObserver::sample(const Scene& s, const PairForces& contacts,

@@ -71,6 +71,7 @@ namespace densus {
 
 struct Scene;
 class ContactForces;
+class FluidProfile;
 
 struct BandParams {
   double margin = 5.0;      ///< band edge distance from each wall's grain centre line [d]
@@ -103,6 +104,11 @@ class BandObserver {
   /// One sample from recorded contact pairs, plus extra pair terms (the lubrication hook).
   void sample(const Scene& s, const PairForces& contacts,
               std::span<const NamedPairForces> extra = {});
+
+  /// With a fluid, after sample(): the fluid's own shear stress over the band,
+  /// eta_f (u_f(y1) - u_f(y0)) / h_b (PRL: Gamma_fluid = eta_f gamma_dot^2), series
+  /// fluid_shear_stress.
+  void sample_fluid(const Scene& s, const FluidProfile& profile);
 
   const BandParams& params() const { return params_; }
   /// Samples taken so far.

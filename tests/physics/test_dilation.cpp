@@ -31,6 +31,16 @@ double band_pressure(double dilation_strain, const std::string& name) {
   std::filesystem::remove(checkpoint_path(p));
   run_point(p);
   H5Reader r(p.output);
+  // The fluid's own stress follows the grains' shear rate: the fluid moves with them on
+  // average (no-slip through the drag), tau^f = eta_f du_f/dy ~ eta_f gamma_dot of the band.
+  const std::vector<double> tau_f = r.dataset_doubles("band/fluid_shear_stress");
+  const std::vector<double> rate = r.dataset_doubles("band/shear_rate");
+  double sum_tau = 0.0, sum_rate = 0.0;
+  for (std::size_t k = tau_f.size() / 2; k < tau_f.size(); ++k) {
+    sum_tau += tau_f[k];
+    sum_rate += rate[k];
+  }
+  EXPECT_NEAR(sum_tau / (10.0 * sum_rate), 1.0, 0.25) << name;  // eta_f = 1/(I/J) = 10
   const std::vector<double> P = r.dataset_doubles("band/pressure");
   double sum = 0.0;
   for (double v : P) sum += v;
