@@ -27,59 +27,74 @@ Lubrication::Lubrication(const LubricationParams& params, double d_max, double s
   params_.validate();
 }
 
-double Lubrication::sweep(Scene& s, double h, bool forward) {
-  Particles& p = s.particles;
-  const std::size_t n = list_.size();
-  double dissipated = 0.0;
-  std::size_t active = 0;
-  const double top_inv_mass = s.walls.top.mass > 0.0 ? 1.0 / s.walls.top.mass : 0.0;
-  for (std::size_t q = 0; q < n; ++q) {
-    const std::size_t k = forward ? q : n - 1 - q;
+void Lubrication::prepare(const Scene& s, double h) {
+  const Particles& p = s.particles;
+  films_.clear();
+  const double rot = params_.include_rotation ? 1.0 : 0.0;
+  for (std::size_t k = 0; k < list_.size(); ++k) {
     const std::uint32_t i = list_.first[k], j = list_.second[k];
     const double dx = s.box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
     const double dist = std::sqrt(dx * dx + dy * dy);
-    const FilmCoefficients a = film_coefficients(params_, p.radius[i], p.radius[j],
-                                                 dist - p.radius[i] - p.radius[j]);
-    if (a.normal == 0.0) continue;
-    ++active;
-    const double nx = dx / dist, ny = dy / dist, tx = -ny, ty = nx;
-    const bool bi = p.kind[i] == Kind::bulk, bj = p.kind[j] == Kind::bulk;
-    const double wi = bi ? p.inv_mass[i] : 0.0, wj = bj ? p.inv_mass[j] : 0.0;
-    const double rot = params_.include_rotation ? 1.0 : 0.0;
-    const double ii = bi ? rot * p.inv_inertia[i] : 0.0, ij = bj ? rot * p.inv_inertia[j] : 0.0;
     const double ri = p.radius[i], rj = p.radius[j];
+    const FilmCoefficients a = film_coefficients(params_, ri, rj, dist - ri - rj);
+    if (a.normal == 0.0) continue;
+    Film f;
+    f.k = static_cast<std::uint32_t>(k);
+    f.nx = dx / dist;
+    f.ny = dy / dist;
+    const bool bi = p.kind[i] == Kind::bulk, bj = p.kind[j] == Kind::bulk;
+    f.wi = bi ? p.inv_mass[i] : 0.0;
+    f.wj = bj ? p.inv_mass[j] : 0.0;
+    f.ri = ri * (bi ? rot * p.inv_inertia[i] : 0.0);  // r_i/I_i: spin per unit impulse
+    f.rj = rj * (bj ? rot * p.inv_inertia[j] : 0.0);
+    f.lever_i = rot * ri;
+    f.lever_j = rot * rj;
+    f.wn = f.wi + f.wj;
+    f.wt = f.wn + ri * f.ri + rj * f.rj;
+    f.decay_n = std::exp(-a.normal * f.wn * h);
+    f.decay_t = std::exp(-a.tangential * f.wt * h);
+    films_.push_back(f);
+  }
+}
+
+double Lubrication::sweep(Scene& s, bool forward) {
+  Particles& p = s.particles;
+  const std::size_t n = films_.size();
+  double dissipated = 0.0;
+  const double top_inv_mass = s.walls.top.mass > 0.0 ? 1.0 / s.walls.top.mass : 0.0;
+  for (std::size_t q = 0; q < n; ++q) {
+    const Film& f = films_[forward ? q : n - 1 - q];
+    const std::uint32_t i = list_.first[f.k], j = list_.second[f.k];
+    const double nx = f.nx, ny = f.ny, tx = -ny, ty = nx;
     // Normal: exact relaxation of du.n.
-    const double wn = wi + wj;
     const double un = (p.vx[i] - p.vx[j]) * nx + (p.vy[i] - p.vy[j]) * ny;
-    const double un_new = un * std::exp(-a.normal * wn * h);
-    const double jn = (un_new - un) / wn;
-    dissipated += 0.5 * (un * un - un_new * un_new) / wn;
+    const double un_new = un * f.decay_n;
+    const double jn = (un_new - un) / f.wn;
+    dissipated += 0.5 * (un * un - un_new * un_new) / f.wn;
     // Tangential: exact relaxation of the surface shear rate.
-    const double wt = wi + wj + ri * ri * ii + rj * rj * ij;
     const double ut = (p.vx[i] - p.vx[j]) * tx + (p.vy[i] - p.vy[j]) * ty -
-                      rot * (ri * p.omega[i] + rj * p.omega[j]);
-    const double ut_new = ut * std::exp(-a.tangential * wt * h);
-    const double jt = (ut_new - ut) / wt;
-    dissipated += 0.5 * (ut * ut - ut_new * ut_new) / wt;
+                      (f.lever_i * p.omega[i] + f.lever_j * p.omega[j]);
+    const double ut_new = ut * f.decay_t;
+    const double jt = (ut_new - ut) / f.wt;
+    dissipated += 0.5 * (ut * ut - ut_new * ut_new) / f.wt;
     const double jx = jn * nx + jt * tx, jy = jn * ny + jt * ty;
-    p.vx[i] += wi * jx;
-    p.vy[i] += wi * jy;
-    p.omega[i] -= ii * ri * jt;
-    p.vx[j] -= wj * jx;
-    p.vy[j] -= wj * jy;
-    p.omega[j] -= ij * rj * jt;
+    p.vx[i] += f.wi * jx;
+    p.vy[i] += f.wi * jy;
+    p.omega[i] -= f.ri * jt;
+    p.vx[j] -= f.wj * jx;
+    p.vy[j] -= f.wj * jy;
+    p.omega[j] -= f.rj * jt;
     // Walls: the pair map holds a wall grain fixed, so the bulk grain gains -D plus the work
     // of the wall's velocity. Along x that velocity is imposed: work fed from outside. Along y
     // the top wall is a free body that takes the impulse (momentum conservation), and its
     // kinetic energy, in the ledger's stored energy, pays for that work (up to jy^2/2M).
-    if (!bi) injected_ -= jx * p.vx[i];
-    if (!bj) injected_ += jx * p.vx[j];
+    if (f.wi == 0.0) injected_ -= jx * p.vx[i];
+    if (f.wj == 0.0) injected_ += jx * p.vx[j];
     if (p.kind[i] == Kind::top_wall) s.walls.top.vy += top_inv_mass * jy;
     if (p.kind[j] == Kind::top_wall) s.walls.top.vy -= top_inv_mass * jy;
-    impulse_n_[k] += jn;
-    impulse_t_[k] += jt;
+    impulse_n_[f.k] += jn;
+    impulse_t_[f.k] += jt;
   }
-  active_ = active;
   return dissipated;
 }
 
@@ -88,7 +103,10 @@ double Lubrication::relax(Scene& s, double dt) {
   impulse_n_.assign(list_.size(), 0.0);
   impulse_t_.assign(list_.size(), 0.0);
   injected_ = 0.0;
-  const double e = sweep(s, 0.5 * dt, true) + sweep(s, 0.5 * dt, false);
+  // Positions do not change during the relaxation: the films' geometry, coefficients and
+  // decay factors over dt/2 serve both sweeps.
+  prepare(s, 0.5 * dt);
+  const double e = sweep(s, true) + sweep(s, false);
   s.walls.place_grains(s.particles, s.box);
   return e;
 }

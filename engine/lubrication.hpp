@@ -51,17 +51,28 @@ class Lubrication {
   const std::vector<double>& impulse_n() const { return impulse_n_; }
   const std::vector<double>& impulse_t() const { return impulse_t_; }
   /// Number of pairs inside the cutoff at the last step.
-  std::size_t active_pairs() const { return active_; }
+  std::size_t active_pairs() const { return films_.size(); }
   /// Energy the walls fed through films in the last step along their imposed x-velocity,
   /// -(x-impulse on wall grain) v_wall (the y-work is the top wall's own kinetic energy).
   double injected_energy() const { return injected_; }
 
  private:
-  double sweep(Scene& s, double h, bool forward);
+  /// A pair inside the cutoff, for the step: geometry and the exact decay over dt/2.
+  struct Film {
+    std::uint32_t k;                ///< index in list_
+    double nx, ny;                  ///< unit vector from j to i
+    double wi, wj;                  ///< inverse masses (0 for wall grains)
+    double ri, rj;                  ///< r/I: spin change per unit tangential impulse
+    double lever_i, lever_j;        ///< radii entering the surface velocity (0 without rotation)
+    double wn, wt;                  ///< inverse effective masses, normal and tangential
+    double decay_n, decay_t;        ///< exp(-a W dt/2)
+  };
+  void prepare(const Scene& s, double h);
+  double sweep(Scene& s, bool forward);
   LubricationParams params_;
   NeighbourList list_;
   std::vector<double> impulse_n_, impulse_t_;
-  std::size_t active_ = 0;
+  std::vector<Film> films_;
   double injected_ = 0.0;
 };
 
