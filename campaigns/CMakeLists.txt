@@ -13,12 +13,17 @@ target_link_libraries(densus_campaign PRIVATE densus_campaign_lib)
 # The tests that use the runner are created by tests/CMakeLists.txt (one per file); they get
 # the library here, at the end of the top directory, whatever order the directories come in.
 function(densus_link_campaign_tests)
-  foreach(test test_campaign_parser test_runner)
+  foreach(test test_campaign_parser test_parser_fuzz test_runner test_interruptions
+          test_determinism)
     if(TARGET ${test})
       target_link_libraries(${test} PRIVATE densus_campaign_lib)
       add_dependencies(${test} densus_campaign densus_run)
     endif()
   endforeach()
+  if(TARGET test_parser_fuzz)  # mutates the real campaign files
+    target_compile_definitions(test_parser_fuzz PRIVATE
+      DENSUS_CAMPAIGN_DIR="${CMAKE_SOURCE_DIR}/campaigns")
+  endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${CMAKE_SOURCE_DIR} CALL densus_link_campaign_tests)
 

@@ -15,6 +15,8 @@ namespace densus::campaign {
 
 namespace {
 
+constexpr double max_points = 1e4;  ///< points of one tier after grids are expanded
+
 int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
 std::string real_text(double v) {
@@ -37,14 +39,17 @@ std::string type_name(const toml::node& v) {
 std::string scalar_text(const toml::node& v, KeyType type, std::string& text) {
   const std::string got = "got " + type_name(v);
   switch (type) {
-    case KeyType::real:
+    case KeyType::real: {
+      double d = 0.0;
       if (auto i = v.value_exact<std::int64_t>())
-        text = real_text(static_cast<double>(*i));
-      else if (auto d = v.value_exact<double>())
-        text = real_text(*d);
+        d = static_cast<double>(*i);
+      else if (auto x = v.value_exact<double>())
+        d = *x;
       else
         return "expects a number, " + got;
-      return std::isfinite(std::stod(text)) ? "" : "must be finite";
+      text = real_text(d);
+      return std::isfinite(d) ? "" : "must be finite";
+    }
     case KeyType::integer:
       if (auto i = v.value_exact<std::int64_t>())
         text = std::to_string(*i);
@@ -239,9 +244,19 @@ Campaign parse_campaign_text(const std::string& text, const std::string& file,
       ++number;
       const Entry e = reader.read(*n.as_table(), grid ? Scope::grid : Scope::point);
       if (!in_tier(e, tier)) continue;
+      const std::string label = "[[" + std::string(section) + "]] #" + std::to_string(number);
+      double size = 1.0;  // counted before expanding: a few long axes multiply to millions
+      for (const auto& axis : e.axes) size *= static_cast<double>(axis.second.size());
+      if (static_cast<double>(c.points.size()) + size > max_points) {
+        reader.errors.add(file, e.line, "",
+                          label + " would bring tier '" + tier + "' to " +
+                              real_text(static_cast<double>(c.points.size()) + size) +
+                              " points; at most " + real_text(max_points));
+        continue;
+      }
       std::vector<Settings> nodes;
       std::vector<std::string> labels;
-      expand_grid(e, "[[" + std::string(section) + "]] #" + std::to_string(number), nodes, labels);
+      expand_grid(e, label, nodes, labels);
       for (std::size_t i = 0; i < nodes.size(); ++i)
         c.points.push_back({file, labels[i], e.line, merged(base, nodes[i])});
     }

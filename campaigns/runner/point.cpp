@@ -1,6 +1,8 @@
 #include "campaigns/runner/point.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 
@@ -42,9 +44,15 @@ std::pair<std::string, std::string> split_engine_message(const std::string& m) {
   return {m.substr(a + tag.size(), b - a - tag.size()), what};
 }
 
+// Counts a campaign may ask for (replicates, phi_max_runs; runs in all): far above any real
+// campaign, far below what would not fit in memory.
+constexpr double max_count = 1000, max_runs = 1e5;
+
+/// The value of a runner key (the parser's canonical number text) or `fallback`. strtod, not
+/// stod: stod throws on a subnormal such as 1e-320, which is a valid number here.
 double number(const Settings& s, const std::string& key, double fallback) {
   auto it = s.find(key);
-  return it == s.end() ? fallback : std::stod(it->second.text);
+  return it == s.end() ? fallback : std::strtod(it->second.text.c_str(), nullptr);
 }
 
 class Resolver {
@@ -108,11 +116,15 @@ class Resolver {
         return bad("phi_target", "must lie in (0, 1)");
     }
     pt.phi_tolerance = number(s, "phi_tolerance", pt.phi_tolerance);
-    pt.phi_max_runs = static_cast<int>(number(s, "phi_max_runs", pt.phi_max_runs));
-    const int replicates = static_cast<int>(number(s, "replicates", 1));
+    const double max_search = number(s, "phi_max_runs", pt.phi_max_runs);
+    const double replicates_given = number(s, "replicates", 1);
     if (!(pt.phi_tolerance > 0.0)) return bad("phi_tolerance", "must be > 0");
-    if (pt.phi_max_runs < 1) return bad("phi_max_runs", "must be >= 1");
-    if (replicates < 1) return bad("replicates", "must be >= 1");
+    if (max_search < 1) return bad("phi_max_runs", "must be >= 1");
+    if (max_search > max_count) return bad("phi_max_runs", "must be <= 1000");
+    if (replicates_given < 1) return bad("replicates", "must be >= 1");
+    if (replicates_given > max_count) return bad("replicates", "must be <= 1000");
+    pt.phi_max_runs = static_cast<int>(max_search);  // in range: the casts are exact
+    const int replicates = static_cast<int>(replicates_given);
 
     pt.params.output = "check.h5";  // chosen per run later; validate() wants one
     try {
@@ -151,6 +163,17 @@ std::string duplicate_key(const Point& p) {
 
 std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
   Resolver resolver;
+  double runs = 0.0;  // counted before any is built (replicates clamped; checked below)
+  for (const Campaign& c : campaigns) {
+    for (const PointSpec& spec : c.points)
+      runs += std::clamp(number(spec.settings, "replicates", 1), 1.0, max_count);
+    if (runs > max_runs) {
+      resolver.errors.add(c.file, 0, "",
+                          "the campaigns give " + std::to_string(static_cast<long long>(runs)) +
+                              " runs with their replicates; at most 100000 at once");
+      resolver.errors.throw_if_any();
+    }
+  }
   std::vector<Point> all;
   for (const Campaign& c : campaigns)
     for (const PointSpec& spec : c.points)

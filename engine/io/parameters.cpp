@@ -166,6 +166,11 @@ void validate(const RunParams& p) {
   auto require = [](bool ok, const std::string& key, const std::string& what) {
     if (!ok) throw std::invalid_argument("parameter '" + key + "': " + what);
   };
+  // inf passes most of the range checks below, and a run with kn, strain or
+  // checkpoint_seconds = inf never ends (campaign files refuse non-finite numbers too).
+  for (const Row& r : rows())
+    if (const auto* member = std::get_if<double RunParams::*>(&r.member))
+      require(std::isfinite(p.**member), r.info.key, "must be finite");
   require(std::isfinite(p.I_over_J) && p.I_over_J >= 0.0, "I_over_J",
           "must be >= 0 (0 = dry)");
   require(p.inertial_number > 0.0 && p.inertial_number < 10.0, "inertial_number",
@@ -182,6 +187,12 @@ void validate(const RunParams& p) {
   require(p.profile_every >= 1, "profile_every", "must be >= 1");
   require(p.profile_memory >= 1, "profile_memory", "must be >= 1");
   require(p.n_slabs >= 0, "n_slabs", "must be >= 0");
+  // Upper bounds: what the engine allocates must fit (grains; slabs x memory for the fluid
+  // profile), and the fluid's counts are ints, which must not wrap.
+  require(p.n_grains <= 10'000'000, "n_grains", "must be <= 1e7");
+  require(p.profile_every <= 1'000'000'000, "profile_every", "must be <= 1e9");
+  require(p.profile_memory <= 1'000'000, "profile_memory", "must be <= 1e6");
+  require(p.n_slabs <= 100'000, "n_slabs", "must be <= 1e5");
   require(p.stokes_size_factor == 0 || p.stokes_size_factor == 1, "stokes_size_factor",
           "must be 0 or 1");
   require(p.strain > 0.0, "strain", "must be > 0");

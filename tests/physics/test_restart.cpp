@@ -2,7 +2,11 @@
 // checkpoint gives a bit-identical result; a continued point records where it started.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "engine/io/h5.hpp"
 #include "engine/run.hpp"
@@ -52,6 +56,89 @@ TEST(Restart, InterruptedRunResumesBitIdentically) {
     EXPECT_EQ(ra.attr_double("summary/" + name, "stderr"),
               rb.attr_double("summary/" + name, "stderr"));
   }
+}
+
+namespace {
+/// Bit for bit (a NaN, e.g. mu_wall before the walls touch, equals itself).
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+/// Runs `p` uninterrupted into `reference`, then `p` stopped after `stop_at` samples and
+/// resumed from its checkpoint; returns what differs between the two results, bit for bit.
+std::vector<std::string> resumed_differences(const RunParams& reference, RunParams p,
+                                             int stop_at) {
+  p.checkpoint_seconds = 1e-9;
+  int calls = 0;
+  RunHooks stop;
+  stop.should_stop = [&] { return ++calls == stop_at; };
+  EXPECT_EQ(run_point(p, "", stop).status, "interrupted");
+  EXPECT_EQ(run_point(p).started_from, "checkpoint");
+  std::vector<std::string> out;
+  H5Reader ra(reference.output), rb(p.output);
+  for (const std::string group : {"timeseries", "profiles"})
+    for (const std::string& name : ra.children(group))
+      if (!same_bits(ra.dataset_doubles(group + "/" + name),
+                     rb.dataset_doubles(group + "/" + name)))
+        out.push_back(group + "/" + name);
+  for (const std::string& name : ra.children("summary"))
+    if (ra.attr_double("summary/" + name, "mean") != rb.attr_double("summary/" + name, "mean"))
+      out.push_back("summary/" + name);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+}  // namespace
+
+// KNOWN TO FAIL (issue 9, found by test_interruptions.cpp), so disabled: the band observer
+// fixes its number of profile bins, round(H/d), at its first sample, and the checkpoint does
+// not keep it (BandObserver::n_bins is not packed in run.cpp). A run resumed where the gap
+// has dilated into another bin count computes a new one and indexes the restored profile
+// block with it: a heap overflow (valgrind: invalid write in sample_profiles; densus_run dies
+// with SIGSEGV at every resume from that checkpoint) or, with fewer bins, wrong profiles.
+// Here the gap of this cell grows from 8.97 d (9 bins) to ~10 d; the run is stopped past
+// 9.5 d. Enable once the bin count survives a restart.
+TEST(Restart, DISABLED_ResumesBitIdenticallyAfterTheGapChangedItsBinCount) {
+  RunParams a = small_point("bins_reference");
+  a.inertial_number = 0.15;
+  a.seed = 4;
+  a.strain = 1.0;
+  run_point(a);
+  H5Reader h5(a.output);
+  const auto bins = static_cast<long>(h5.dataset_doubles("profiles/phi").size());
+  const std::vector<double> gap = h5.dataset_doubles("timeseries/gap");
+  int stop_at = 0;  // the first sample clearly in another bin count
+  for (std::size_t k = 0; k < gap.size() && !stop_at; ++k)
+    if (std::abs(gap[k] - (bins + 0.5)) > 0.05 && std::lround(gap[k]) != bins)
+      stop_at = static_cast<int>(k) + 1;
+  ASSERT_GT(stop_at, 0) << "the gap stayed within " << bins << " bins: no test";
+  RunParams b = a;
+  b.output = small_point("bins_resumed").output;
+  const auto diff = resumed_differences(a, b, stop_at);
+  EXPECT_TRUE(diff.empty()) << joined(diff);
+}
+
+// KNOWN TO FAIL (issue 9), so disabled: a wet point does not resume bit for bit, because the
+// checkpoint holds the grains, walls and neighbour list but not the fluid coupling
+// (FluidCoupling: the profile u_f(y), phi(y) and the drag coefficients c_i with their
+// 200-step refresh clock, the profile's running mean). build_engine() makes a new coupling on
+// resume: u_f restarts as Couette and phi and c_i are refreshed at the resume step. The gap
+// of this cell stays within one bin count, so the test above is not the cause. Enable once
+// the checkpoint carries the fluid's state.
+TEST(Restart, DISABLED_WetPointResumesBitIdentically) {
+  RunParams a = small_point("wet_reference");
+  a.I_over_J = 10;
+  a.aspect = 1.2;
+  a.seed = 5;
+  run_point(a);
+  RunParams b = a;
+  b.output = small_point("wet_resumed").output;
+  const auto diff = resumed_differences(a, b, 17);
+  EXPECT_TRUE(diff.empty()) << joined(diff);
 }
 
 TEST(Restart, ContinuationStartsFromAnotherPointsFinalState) {
