@@ -44,6 +44,36 @@ void FluidCoupling::sync_walls(const Scene& s) {
   dilation_rate_ = follow_dilation_ ? w.top.vy / w.gap() : 0.0;
 }
 
+std::map<std::string, std::vector<double>> FluidCoupling::state() const {
+  std::map<std::string, std::vector<double>> out;
+  for (auto& [name, v] : profile_.state()) out["profile." + name] = v;
+  out["phi"] = phi_;
+  std::vector<double> c;
+  for (const GrainKick& g : grain_) c.push_back(g.c);
+  out["c"] = std::move(c);
+  out["meta"] = {double(steps_since_refresh_), double(capped_)};
+  return out;
+}
+
+void FluidCoupling::restore(const std::map<std::string, std::vector<double>>& state,
+                            const Scene& s) {
+  std::map<std::string, std::vector<double>> profile;
+  for (const auto& [name, v] : state)
+    if (name.rfind("profile.", 0) == 0) profile[name.substr(8)] = v;
+  profile_.restore(profile);
+  const auto phi = state.find("phi"), c = state.find("c"), meta = state.find("meta");
+  if (phi == state.end() || c == state.end() || meta == state.end() ||
+      phi->second.size() != static_cast<std::size_t>(profile_.n_slabs()) ||
+      c->second.size() != grain_.size() || meta->second.size() != 2)
+    throw std::invalid_argument("FluidCoupling::restore: state of another cell or incomplete");
+  phi_ = phi->second;
+  for (std::size_t k = 0; k < grain_.size(); ++k) grain_[k].c = c->second[k];
+  steps_since_refresh_ = static_cast<int>(meta->second[0]);
+  capped_ = static_cast<int>(meta->second[1]);
+  h_ = -1.0;  // kick coefficients follow from the c_i at the next kick
+  sync_walls(s);
+}
+
 void FluidCoupling::reset_to_couette() {
   profile_.reset_to_couette();
   cache_profile();

@@ -88,7 +88,9 @@
 /// paper's sampling window), not at every solve: phi of thin slabs costs a few circular
 /// segments per grain, and it changes on the time the grains take to move.
 #include <cstddef>
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/drag.hpp"
@@ -137,6 +139,12 @@ class FluidCoupling {
   double profile_gain() const;
 
   const FluidProfile& profile() const { return profile_; }
+  /// What the coupling carries from step to step (the profile's state, phi, the c_i and their
+  /// refresh clock), as named vectors for a checkpoint.
+  std::map<std::string, std::vector<double>> state() const;
+  /// Restores state() on a coupling built for the same scene; the next steps are then
+  /// bit-identical to the saved run's. Throws std::invalid_argument on a mismatch.
+  void restore(const std::map<std::string, std::vector<double>>& state, const Scene& s);
   /// Drops the profile's memory: u_f becomes linear Couette (e.g. when a run continues from
   /// another point).
   void reset_to_couette();

@@ -90,6 +90,45 @@ bool FluidProfile::end_step() {
   return true;
 }
 
+std::map<std::string, std::vector<double>> FluidProfile::state() const {
+  std::vector<double> sums;
+  for (const NodeSums& a : sums_) sums.insert(sums.end(), {a.force, a.drag_u, a.drag, a.drag_next});
+  return {{"meta",
+           {double(n_slabs_), double(pending_steps_), double(solves_), double(ring_next_),
+            last_total_load_, mean_tau_bottom_, mean_tau_top_}},
+          {"sums", sums},
+          {"ring", ring_},
+          {"ring_sum", ring_sum_},
+          {"mean_dev", mean_dev_}};
+}
+
+void FluidProfile::restore(const std::map<std::string, std::vector<double>>& state) {
+  auto field = [&](const char* name, std::size_t size) -> const std::vector<double>& {
+    const auto it = state.find(name);
+    if (it == state.end() || (size > 0 && it->second.size() != size))
+      throw std::invalid_argument(std::string("FluidProfile::restore: field '") + name +
+                                  "' missing or of the wrong size");
+    return it->second;
+  };
+  const std::vector<double>& meta = field("meta", 7);
+  n_slabs_ = static_cast<int>(meta[0]);
+  pending_steps_ = static_cast<int>(meta[1]);
+  solves_ = static_cast<long>(meta[2]);
+  ring_next_ = static_cast<int>(meta[3]);
+  last_total_load_ = meta[4];
+  mean_tau_bottom_ = meta[5];
+  mean_tau_top_ = meta[6];
+  const std::size_t record = static_cast<std::size_t>(n_slabs_) + 1;
+  ring_ = field("ring", record * static_cast<std::size_t>(memory_));
+  ring_sum_ = field("ring_sum", record);
+  mean_dev_ = field("mean_dev", record);
+  const std::vector<double>& sums = field("sums", 4 * record);
+  sums_.resize(record);
+  for (std::size_t k = 0; k < record; ++k)
+    sums_[k] = {sums[4 * k], sums[4 * k + 1], sums[4 * k + 2], sums[4 * k + 3]};
+  for (auto* v : {&sol_, &diag_, &rhs_, &fresh_}) v->assign(record, 0.0);
+}
+
 void FluidProfile::reset_to_couette() {
   std::fill(ring_.begin(), ring_.end(), 0.0);
   std::fill(ring_sum_.begin(), ring_sum_.end(), 0.0);

@@ -97,6 +97,8 @@
 /// below the grains' cost. The paper's protocol is FluidParams::paper(): explicit_paper, 200
 /// steps a solve, memory 10^4.
 #include <cstddef>
+#include <map>
+#include <string>
 #include <vector>
 
 namespace densus {
@@ -175,6 +177,12 @@ class FluidProfile {
   /// Refills the memory with zero deviations: the profile in use becomes linear Couette
   /// (e.g. when a run continues from another point). Pending deposits are dropped.
   void reset_to_couette();
+
+  /// Everything the profile carries from step to step (slab count, pending deposits, memory),
+  /// as named vectors for a checkpoint; restore() takes them back bit for bit.
+  std::map<std::string, std::vector<double>> state() const;
+  /// Restores state(); throws std::invalid_argument if a field is missing or mis-sized.
+  void restore(const std::map<std::string, std::vector<double>>& state);
 
   /// u_f(y): linear interpolation between nodes; the wall velocity outside the gap.
   double velocity(double y) const;

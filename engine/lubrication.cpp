@@ -98,6 +98,30 @@ double Lubrication::sweep(Scene& s, bool forward) {
   return dissipated;
 }
 
+std::map<std::string, std::vector<double>> Lubrication::state() const {
+  return {{"first", std::vector<double>(list_.first.begin(), list_.first.end())},
+          {"second", std::vector<double>(list_.second.begin(), list_.second.end())},
+          {"history", list_.history},
+          {"x_built", list_.x_built()},
+          {"y_built", list_.y_built()},
+          {"builds", {double(list_.builds())}}};
+}
+
+void Lubrication::restore(const std::map<std::string, std::vector<double>>& state) {
+  auto field = [&](const char* name) -> const std::vector<double>& {
+    const auto it = state.find(name);
+    if (it == state.end())
+      throw std::invalid_argument(std::string("Lubrication::restore: no field '") + name + "'");
+    return it->second;
+  };
+  auto indices = [&](const char* name) {
+    const std::vector<double>& v = field(name);
+    return std::vector<std::uint32_t>(v.begin(), v.end());
+  };
+  list_.restore(indices("first"), indices("second"), field("history"), field("x_built"),
+                field("y_built"), static_cast<std::size_t>(field("builds").at(0)));
+}
+
 double Lubrication::relax(Scene& s, double dt) {
   if (list_.needs_rebuild(s.particles, s.box)) list_.build(s.particles, s.box);
   impulse_n_.assign(list_.size(), 0.0);

@@ -23,6 +23,8 @@
 // approaches the rigid-film limit in Gauss-Seidel fashion (accuracy, not stability, limit).
 // Wall grains have infinite mass here; the impulses on the top wall's grains move the top
 // wall's body, so momentum is conserved and the pressure control feels the films.
+#include <map>
+#include <string>
 #include <vector>
 
 #include "engine/neighbour_list.hpp"
@@ -50,6 +52,10 @@ class Lubrication {
   const NeighbourList& pairs() const { return list_; }
   const std::vector<double>& impulse_n() const { return impulse_n_; }
   const std::vector<double>& impulse_t() const { return impulse_t_; }
+  /// The film list (pairs and rebuild reference) as named vectors, for a checkpoint: restored,
+  /// the films are swept in the same order as in the saved run.
+  std::map<std::string, std::vector<double>> state() const;
+  void restore(const std::map<std::string, std::vector<double>>& state);
   /// Number of pairs inside the cutoff at the last step.
   std::size_t active_pairs() const { return films_.size(); }
   /// Energy the walls fed through films in the last step along their imposed x-velocity,

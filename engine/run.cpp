@@ -131,10 +131,17 @@ void film_forces(const Lubrication& lub, const Scene& s, PairForces& out) {
   }
 }
 
-/// Everything the observers hold, as named series for a checkpoint (dots, not slashes).
-std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const BandObserver& band) {
+/// Everything the observers and the fluid terms hold, as named series for a checkpoint
+/// (dots, not slashes).
+std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const BandObserver& band,
+                                                const StepPipeline& pipeline) {
   std::map<std::string, std::vector<double>> out = ts.columns();
   for (const auto& [name, v] : band.series) out["band." + name] = v;
+  out["bins.n"] = {static_cast<double>(band.n_bins)};
+  if (pipeline.fluid)
+    for (auto& [name, v] : pipeline.fluid->state()) out["fluid." + name] = std::move(v);
+  if (pipeline.lubrication)
+    for (auto& [name, v] : pipeline.lubrication->state()) out["films." + name] = std::move(v);
   for (std::size_t k = 0; k < band.profile_blocks.size(); ++k) {
     const ProfileBlock& b = band.profile_blocks[k];
     const std::string key = "profile." + std::to_string(k) + ".";
@@ -150,10 +157,17 @@ std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const Band
   return out;
 }
 
-void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandObserver& band) {
-  std::map<std::string, std::vector<double>> columns;
+void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandObserver& band,
+            StepPipeline& pipeline, const Scene& s) {
+  std::map<std::string, std::vector<double>> columns, fluid, films;
   for (auto& [name, v] : in) {
-    if (name.rfind("band.", 0) == 0) {
+    if (name == "bins.n") {
+      band.n_bins = static_cast<int>(v.at(0));
+    } else if (name.rfind("fluid.", 0) == 0) {
+      fluid[name.substr(6)] = std::move(v);
+    } else if (name.rfind("films.", 0) == 0) {
+      films[name.substr(6)] = std::move(v);
+    } else if (name.rfind("band.", 0) == 0) {
       band.series[name.substr(5)] = std::move(v);
     } else if (name.rfind("profile.", 0) == 0) {
       const std::size_t dot = name.find('.', 8);
@@ -176,6 +190,9 @@ void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandO
     }
   }
   ts.restore(std::move(columns));
+  // A fresh run has none of these; a checkpoint of a wet run has them all.
+  if (pipeline.fluid && !fluid.empty()) pipeline.fluid->restore(fluid, s);
+  if (pipeline.lubrication && !films.empty()) pipeline.lubrication->restore(films);
 }
 
 /// The point's summary: the transient is cut on the band's phi and mu; ratios (mu, I, J, K,
@@ -337,7 +354,7 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   bp.alpha = p.alpha;
   bp.viscosity = cn.viscosity;
   BandObserver band(bp);
-  unpack(std::move(saved), report.series, band);
+  unpack(std::move(saved), report.series, band, e.pipeline, s);
   // The band is sampled ten times per time-series sample, on the steps counted from the
   // start of shear (so a resumed run samples the same steps).
   const std::int64_t band_every = std::max<std::int64_t>(
@@ -384,7 +401,8 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
                       p.checkpoint_seconds) {
         loop["wall_seconds"] =
             wall_before + std::chrono::duration<double>(Clock::now() - start).count();
-        write_checkpoint(checkpoint_path(p), s, pack(report.series, band), loop, params);
+        write_checkpoint(checkpoint_path(p), s, pack(report.series, band, e.pipeline), loop,
+                         params);
         last_checkpoint = Clock::now();
         if (stop) {
           report.status = "interrupted";

@@ -35,7 +35,6 @@ const std::map<std::string, std::string>& TimeSeries::docs() {
       {"power_fluid", "Gamma_fluid of the fluid profile, whole cell [P d sqrt(P/rho)]"},
       {"power_lubrication", "Gamma_lubr, lubrication films, whole cell [P d sqrt(P/rho)]"},
       {"max_overlap", "largest overlap / smaller diameter in the interval [1]"},
-      {"mu_wall", "shear_stress_top / normal_stress_top of the interval (whole cell) [1]"},
       {"phi_cell", "bulk grain area / (L_x H), interval mean (whole cell, walls included) [1]"},
   };
   return d;
@@ -81,8 +80,8 @@ void TimeSeries::sample(const Scene& s) {
   if (steps_ == 0) return;
   for (auto& [name, sum] : sums_)
     columns_[name].push_back(name == "max_overlap" ? sum : sum / steps_);
-  const auto& c = columns_;
-  columns_["mu_wall"].push_back(c.at("shear_stress_top").back() / c.at("normal_stress_top").back());
+  // No per-interval wall friction: before the walls touch it is 0/0, and the friction of the
+  // walls is the ratio of the means of shear_stress_top and normal_stress_top anyway.
   columns_["strain"].push_back(s.strain);
   columns_["time"].push_back(s.time);
   columns_["kinetic_energy"].push_back(kinetic_energy(s));

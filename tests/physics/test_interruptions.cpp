@@ -215,7 +215,8 @@ TEST(Interruptions, KilledAtRandomTheCampaignResumesToTheUninterruptedResults) {
     return std::chrono::duration<double>(lo + (hi - lo) * (rng() % 1000) / 1000.0);
   };
   int runner_kills = 0, point_kills = 0, completions = 0, resumed_dry = 0, resumed_wet = 0;
-  // Compares a completed campaign with the reference: dry points bit for bit.
+  // Compares a completed campaign with the reference: every point bit for bit, dry and wet
+  // (the checkpoint carries the fluid's state).
   auto compare = [&](const std::string& when) {
     const auto got = results_in(dir);
     ASSERT_EQ(got.size(), reference.size()) << when;
@@ -223,30 +224,8 @@ TEST(Interruptions, KilledAtRandomTheCampaignResumesToTheUninterruptedResults) {
       ASSERT_TRUE(got.count(id)) << id << " " << when;
       H5Reader h5(got.at(id));
       const std::string from = h5.attr_string("/", "started_from");
-      if (std::stod(h5.attr_string("parameters", "I_over_J")) > 0.0) {
-        // A wet point resumed from a checkpoint is not bit-identical: the checkpoint lacks the
-        // fluid's state, and every resume restarts u_f as Couette (test_restart.cpp,
-        // DISABLED_WetPointResumesBitIdentically). Nor is it asserted within error bars: a
-        // run this short, resumed several times, has been seen 5.4 error bars off in phi.
-        // Printed, so the drift stays visible; bit for bit when it was never resumed.
-        H5Reader r(ref);
-        if (from != "checkpoint") {
-          EXPECT_TRUE(differences(ref, got.at(id)).empty()) << id << " " << when;
-          continue;
-        }
-        ++resumed_wet;
-        for (const char* name : {"mu", "phi"}) {
-          const std::string g = std::string("summary/") + name;
-          const double a = h5.attr_double(g, "mean"), b = r.attr_double(g, "mean");
-          EXPECT_TRUE(std::isfinite(a)) << id << " " << name << " " << when;
-          std::printf("wet point resumed %s: %s %.5g, uninterrupted %.5g (%.1f error bars)\n",
-                      when.c_str(), name, a, b,
-                      std::abs(a - b) /
-                          std::hypot(h5.attr_double(g, "stderr"), r.attr_double(g, "stderr")));
-        }
-        continue;
-      }
-      resumed_dry += from == "checkpoint";
+      const bool wet = std::stod(h5.attr_string("parameters", "I_over_J")) > 0.0;
+      if (from == "checkpoint") ++(wet ? resumed_wet : resumed_dry);
       const auto diff = differences(ref, got.at(id));
       EXPECT_TRUE(diff.empty()) << id << " (" << from << ") " << when << ": " << diff.size()
                                 << " differ, first " << (diff.empty() ? "" : diff[0]);

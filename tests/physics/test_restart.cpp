@@ -94,15 +94,12 @@ std::string joined(const std::vector<std::string>& v) {
 }
 }  // namespace
 
-// KNOWN TO FAIL (issue 9, found by test_interruptions.cpp), so disabled: the band observer
-// fixes its number of profile bins, round(H/d), at its first sample, and the checkpoint does
-// not keep it (BandObserver::n_bins is not packed in run.cpp). A run resumed where the gap
-// has dilated into another bin count computes a new one and indexes the restored profile
-// block with it: a heap overflow (valgrind: invalid write in sample_profiles; densus_run dies
-// with SIGSEGV at every resume from that checkpoint) or, with fewer bins, wrong profiles.
-// Here the gap of this cell grows from 8.97 d (9 bins) to ~10 d; the run is stopped past
-// 9.5 d. Enable once the bin count survives a restart.
-TEST(Restart, DISABLED_ResumesBitIdenticallyAfterTheGapChangedItsBinCount) {
+// Found by test_interruptions.cpp (issue 9): the band observer fixes its number of profile
+// bins, round(H/d), at its first sample. A resume that recomputed it where the gap had dilated
+// into another bin count indexed the restored profile blocks out of bounds (a heap overflow).
+// The checkpoint now keeps the count. Here the gap grows from 8.97 d (9 bins) to ~10 d; the
+// run is stopped past 9.5 d.
+TEST(Restart, ResumesBitIdenticallyAfterTheGapChangedItsBinCount) {
   RunParams a = small_point("bins_reference");
   a.inertial_number = 0.15;
   a.seed = 4;
@@ -122,14 +119,9 @@ TEST(Restart, DISABLED_ResumesBitIdenticallyAfterTheGapChangedItsBinCount) {
   EXPECT_TRUE(diff.empty()) << joined(diff);
 }
 
-// KNOWN TO FAIL (issue 9), so disabled: a wet point does not resume bit for bit, because the
-// checkpoint holds the grains, walls and neighbour list but not the fluid coupling
-// (FluidCoupling: the profile u_f(y), phi(y) and the drag coefficients c_i with their
-// 200-step refresh clock, the profile's running mean). build_engine() makes a new coupling on
-// resume: u_f restarts as Couette and phi and c_i are refreshed at the resume step. The gap
-// of this cell stays within one bin count, so the test above is not the cause. Enable once
-// the checkpoint carries the fluid's state.
-TEST(Restart, DISABLED_WetPointResumesBitIdentically) {
+// A wet point resumes bit for bit: the checkpoint carries the fluid coupling's state (the
+// profile's memory and pending deposits, phi(y), the c_i and their refresh clock).
+TEST(Restart, WetPointResumesBitIdentically) {
   RunParams a = small_point("wet_reference");
   a.I_over_J = 10;
   a.aspect = 1.2;
