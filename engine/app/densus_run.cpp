@@ -1,8 +1,17 @@
 // densus_run: runs one point. Usage: densus_run [--campaign=FILE] key=value ...
 // (densus_run --help lists keys). --campaign records FILE's path and text in the result.
 // SIGINT/SIGTERM: the run checkpoints at its next sample and exits with status 130; running
-// the same command again resumes it.
+// the same command again resumes it. A point is run by one process at a time: the run holds
+// an exclusive lock on <output>.lock, and a second process of the same point waits for it
+// (e.g. a runner restarted while the children of a killed one still write their checkpoints).
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstring>
+#include <filesystem>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -47,13 +56,35 @@ int main(int argc, char** argv) {
     validate(p);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    const std::filesystem::path dir = std::filesystem::path(p.output).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+    const std::string lock_path = p.output + ".lock";
+    const int lock = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock < 0 || flock(lock, LOCK_EX | LOCK_NB) != 0) {
+      if (lock >= 0 && errno == EWOULDBLOCK) {
+        std::fprintf(stderr, "densus_run: %s is held by another process of this point; waiting\n",
+                     lock_path.c_str());
+        if (flock(lock, LOCK_EX) != 0 && !stop_requested)
+          throw std::runtime_error("lock " + lock_path + ": " + std::strerror(errno));
+        if (stop_requested) return 130;
+      } else {
+        throw std::runtime_error("cannot lock " + lock_path + ": " + std::strerror(errno));
+      }
+    }
     RunHooks hooks;
-    hooks.progress = [](double done, double total) {
-      std::fprintf(stderr, "\rstrain %.3f / %.3f", done, total);
+    // On a terminal one line rewritten in place; in a log a line per tenth of the run.
+    const bool terminal = isatty(STDERR_FILENO);
+    hooks.progress = [terminal, next = 0.1](double done, double total) mutable {
+      if (terminal) {
+        std::fprintf(stderr, "\rstrain %.3f / %.3f", done, total);
+      } else if (done >= next * total) {
+        std::fprintf(stderr, "strain %.3f / %.3f\n", done, total);
+        while (next * total <= done) next += 0.1;
+      }
     };
     hooks.should_stop = [] { return stop_requested != 0; };
     const RunReport r = run_point(p, campaign_text, hooks);
-    std::fprintf(stderr, "\n");
+    if (terminal) std::fprintf(stderr, "\n");
     if (r.status == "interrupted") {
       std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
       return 130;

@@ -188,7 +188,7 @@ TEST_F(Runner, InterruptStopsCleanlyAndTheRunResumesFromItsCheckpoint) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (fs::exists(dir))
       for (const auto& e : fs::directory_iterator(dir))
-        if (e.path().extension() == ".log" && read(e.path()).find("\rstrain ") != std::string::npos)
+        if (e.path().extension() == ".log" && read(e.path()).find("strain ") != std::string::npos)
           shearing = true;
   }
   ASSERT_TRUE(shearing);
