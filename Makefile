@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 TIER ?= paper
 
-.PHONY: all deps build test bench figures campaign clean
+.PHONY: all deps build test bench figures campaign speed-error clean
 
 all: build
 
@@ -27,6 +27,11 @@ figures: build
 # One campaign file: make campaign FILE=campaigns/fig2_fig3.toml TIER=quick
 campaign: build
 	@$(BUILD)/bin/densus_campaign $(FILE) --tier $(TIER) --jobs $(JOBS)
+
+# The speed-and-error study (campaigns/speed_error.toml): make speed-error [SPEED_TIER=paper]
+SPEED_TIER ?= quick
+speed-error: build
+	@sh scripts/speed_error.sh $(SPEED_TIER) $(JOBS)
 
 clean:
 	rm -rf $(BUILD)

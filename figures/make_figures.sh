@@ -31,6 +31,9 @@ INDIR_ARG=$1
 OUTDIR_ARG=$2
 shift 2
 FIGURES=${*:-$ALL_FIGURES}
+# The report is about the paper's figures: the speed-and-error figure alone goes without it.
+REPORT=report
+[ "$FIGURES" = speed_error ] && REPORT=
 for f in $FIGURES; do
   case " $ALL_FIGURES " in *" $f "*) ;; *) echo "$me: unknown figure '$f'" >&2; usage ;; esac
 done
@@ -167,7 +170,7 @@ problems=$(mktemp)
 needs=$(mktemp)
 trap 'rm -f "$problems" "$needs"' EXIT
 # One line per input file: the file, the union of the columns its readers need, its readers.
-for target in $FIGURES report; do
+for target in $FIGURES $REPORT; do
   for spec in $(inputs_of "$target"); do echo "$target $spec"; done
 done | awk '{
     target = $1; file = $2; cols = ""
@@ -241,6 +244,7 @@ if [ -n "$failed" ]; then
   exit 1
 fi
 
+[ -n "$REPORT" ] || exit 0
 # shellcheck disable=SC2086  # the figure names are words
 python3 "$FIGDIR/make_report.py" --indir "$INDIR" --outdir "$OUTDIR" \
   --figure-seconds $(($(date +%s) - start)) $FIGURES

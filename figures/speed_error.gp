@@ -97,7 +97,7 @@ do for [fmt in formats] {
     unset border; unset tics; unset xlabel; unset ylabel
     unset logscale
     set xrange [0:1]; set yrange [0:1]
-    set key center center horizontal reverse Left samplen 1.5 font ",8.5"
+    set key center center horizontal reverse Left samplen 1.2 spacing 0.9 font ",7"
     plot for [i = 1:n_knobs] NaN with linespoints pt kp(i) lc rgb kc(i) lw 1.2 \
         title word(knobs, i) noenhanced
     unset multiplot

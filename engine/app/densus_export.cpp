@@ -7,8 +7,12 @@
 // stokes (I^2/J; -1 when dry), phi (volume fraction of the central band), mu (tau^p/P^p),
 // shear_rate, pressure (P^p), contacts (per grain), sliding (fraction); the fractions of the
 // dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
-// (0 for a term the run did not have); then alpha, status, n_grains, seed. A file without a
+// (0 for a term the run did not have); then alpha, status, n_grains, seed, and the run's
+// cost: wall_seconds, steps, particle_steps (steps x bulk grains). --param=KEY (repeatable)
+// appends the run parameter KEY as it was given (e.g. kn, dt_fraction). A file without a
 // complete summary is an error naming it.
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -21,8 +25,16 @@
 int main(int argc, char** argv) {
   using namespace densus;
   if (argc < 2 || std::string(argv[1]) == "--help") {
-    std::fprintf(stderr, "usage: densus_export FILE.h5... > points.tsv\n");
+    std::fprintf(stderr, "usage: densus_export [--param=KEY]... FILE.h5... > points.tsv\n");
     return argc < 2 ? 2 : 0;
+  }
+  std::vector<std::string> params, files;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg.rfind("--param=", 0) == 0)
+      params.push_back(arg.substr(8));
+    else
+      files.push_back(arg);
   }
   const std::vector<std::pair<const char*, const char*>> columns = {
       {"I", "inertial_number"}, {"J", "viscous_number"}, {"K", "K"},
@@ -40,14 +52,17 @@ int main(int argc, char** argv) {
   std::string out = "# densus_export: one row per point; units rho = P = d = 1; <x>_err is the "
                     "block-averaging standard error of <x>\npoint\tI_over_J";
   for (const auto& [col, name] : columns) out += std::string("\t") + col + "\t" + col + "_err";
-  out += "\talpha\tstatus\tn_grains\tseed\n";
+  out += "\talpha\tstatus\tn_grains\tseed\twall_seconds\tsteps\tparticle_steps";
+  for (const std::string& key : params) out += "\t" + key;
+  out += "\n";
   try {
-    for (int a = 1; a < argc; ++a) {
-      const H5Reader h5(argv[a]);
+    for (const std::string& file : files) {
+      const char* path = file.c_str();
+      const H5Reader h5(path);
       if (!h5.exists("summary") || h5.attr_int64("/", "complete") != 1)
-        throw std::runtime_error(std::string(argv[a]) + ": no complete summary");
+        throw std::runtime_error(std::string(path) + ": no complete summary");
       char buf[64];
-      out += argv[a];
+      out += path;
       out += "\t" + h5.attr_string("parameters", "I_over_J");
       for (const auto& [col, name] : columns) {
         const std::string g = std::string("summary/") + name;
@@ -56,7 +71,7 @@ int main(int argc, char** argv) {
             out += fill;
             continue;
           }
-          throw std::runtime_error(std::string(argv[a]) + ": summary lacks '" + name + "'");
+          throw std::runtime_error(std::string(path) + ": summary lacks '" + name + "'");
         }
         std::snprintf(buf, sizeof buf, "\t%.10g\t%.6g", h5.attr_double(g, "mean"),
                       h5.attr_double(g, "stderr"));
@@ -65,7 +80,19 @@ int main(int argc, char** argv) {
       out += "\t" + h5.attr_string("parameters", "alpha") + "\t" +
              h5.attr_string("summary", "status") + "\t" +
              h5.attr_string("parameters", "n_grains") + "\t" +
-             h5.attr_string("parameters", "seed") + "\n";
+             h5.attr_string("parameters", "seed");
+      const std::int64_t steps = h5.attr_int64("run", "steps");
+      std::snprintf(buf, sizeof buf, "\t%.4g\t%lld\t%.6g", h5.attr_double("run", "wall_seconds"),
+                    static_cast<long long>(steps),
+                    static_cast<double>(steps) * std::stod(h5.attr_string("parameters", "n_grains")));
+      out += buf;
+      for (const std::string& key : params) {
+        const std::vector<std::string> names = h5.attr_names("parameters");
+        if (std::find(names.begin(), names.end(), key) == names.end())
+          throw std::runtime_error(file + ": no parameter '" + key + "'");
+        out += "\t" + h5.attr_string("parameters", key);
+      }
+      out += "\n";
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "densus_export: %s\n", e.what());
