@@ -64,10 +64,13 @@ double ContactForces::evaluate(Scene& s) {
   std::uint32_t* __restrict touching = touching_.data();
   const double lx = box.lx, half = 0.5 * box.lx;
   std::size_t n_contacts = 0;
+  double released = 0.0;  // sum of xi^2 of the springs forgotten at this evaluation
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const std::uint32_t i = first[k], j = second[k];
     const double d = x[i] - x[j];
-    const double dx = d > half ? d - lx : (d < -half ? d + lx : d);  // Box::wrap_dx
+    // Box::wrap_dx; GCC branches here, and a select would cost more than the rare mispredicted
+    // pair straddling the seam (measured).
+    const double dx = d > half ? d - lx : (d < -half ? d + lx : d);
     const double dy = y[i] - y[j];
     const double reach = radius[i] + radius[j];
     const bool touch = !(dx * dx + dy * dy >= reach * reach);  // a NaN counts as touching
@@ -75,9 +78,13 @@ double ContactForces::evaluate(Scene& s) {
     n_contacts += touch;
     // history[k] = touch ? history[k] : 0 on the bits, so that an open spring is +0 exactly
     const std::uint64_t keep = -static_cast<std::uint64_t>(touch);
-    history[k] = std::bit_cast<double>(std::bit_cast<std::uint64_t>(history[k]) & keep);
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(history[k]);
+    history[k] = std::bit_cast<double>(bits & keep);
+    // The spring an opening pair forgets takes its energy kt xi^2/2 with it: dissipated.
+    const double gone = std::bit_cast<double>(bits & ~keep);
+    released += gone * gone;
   }
-  double power = 0.0, worst = 0.0;
+  double power = 0.5 * c.kt * released / dt, worst = 0.0;
   std::size_t n_sliding = 0, n_bulk = 0;
   for (std::size_t m = 0; m < n_contacts; ++m) {
     const std::uint32_t k = touching[m];

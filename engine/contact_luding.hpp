@@ -39,7 +39,7 @@ LudingParams luding_from_restitution(double kn, double e, double mu_p);
 struct ContactResult {
   double fx, fy;       ///< force on i (j receives the opposite)
   double torque_i, torque_j;
-  double power_dissipated;  ///< dashpots + Coulomb sliding, >= 0 up to round-off
+  double power_dissipated;  ///< dashpots + Coulomb sliding (spring energy change excluded)
   bool sliding;
 };
 
@@ -56,19 +56,22 @@ inline ContactResult luding_contact(const LudingParams& c, double dx, double dy,
   const double vn = dvx * nx + dvy * ny;
   const double vt = dvx * tx + dvy * ty - (ai * wi + aj * wj);
   const double fn = c.kn * overlap - c.beta_n * vn;
+  const double xi_old = xi;
   xi += vt * dt;
   double ft = -c.kt * xi - c.beta_t * vt;
   const double fmax = c.mu_p * (fn > 0.0 ? fn : 0.0);
-  double power = c.beta_n * vn * vn;
   bool sliding = false;
   if (std::abs(ft) > fmax) {
     sliding = true;
     ft = std::copysign(fmax, ft);
     xi = -(ft + c.beta_t * vt) / c.kt;  // spring truncated to the Coulomb limit
-    power += -ft * vt;                  // all tangential work is lost while sliding
-  } else {
-    power += c.beta_t * vt * vt;
   }
+  // Tangential dissipation: the work -f_t v_t the grains lose minus what the spring stores.
+  // Sticking, this is beta_t v_t^2 + kt v_t^2 dt/2 (the update's own O(dt) part); sliding, it
+  // counts the spring's truncation, and a spring that grows or shrinks with v_t while sliding
+  // (mu_p = 0 included) is not counted as dissipated.
+  const double spring_gain = 0.5 * c.kt * (xi * xi - xi_old * xi_old) / dt;
+  const double power = c.beta_n * vn * vn - ft * vt - spring_gain;
   return {fn * nx + ft * tx, fn * ny + ft * ty, -ai * ft, -aj * ft, power, sliding};
 }
 

@@ -55,8 +55,8 @@
 ///     wall_power     = L_x (tau_top V_top - tau_bottom V_bottom)   power the walls give the fluid
 ///     dissipated_power = L_x int eta_f (du/dy)^2 dy                 Gamma_fluid
 /// The grains' balance is exact per kick (measured: 1e-5-1e-4 of the injected power in a
-/// sheared suspension at I = 10^-2, the contacts' O(dt^2) included; the contacts alone miss
-/// by ~0.5 % at I/J = 100 and 3-4 % at I = 0.1). The fluid's balance, wall_power =
+/// sheared suspension at I = 10^-2, the contacts' O(dt^2) included; the contacts alone close
+/// to ~1e-4 at any I since their springs' truncation and release are counted, contact_luding.hpp). The fluid's balance, wall_power =
 /// dissipated_power + to_grain_power, is exact for a solved profile against the loads it was
 /// solved with, and, since the loads use the interpolation weights, against the power the
 /// grains receive at their own heights (fluid_profile.hpp): no slab-discretisation error at

@@ -3,8 +3,8 @@
 // profile (semi-implicit Newton solve every step, memory 1, slabs of d/3; fluid_profile.hpp).
 //   - the viscous point I/J = 0.1 (eta_f = 10, I = 10^-2) and the inertial point I/J = 100
 //     (eta_f = 10^-2, I = 10^-2) close the whole energy balance, walls -> contacts + drag +
-//     fluid + stored, within 2 % (measured: ~1e-4 and ~0.5 %, the latter from the contacts'
-//     O(dt^2) at this I; at I = 0.1 the contacts alone miss by 3-4 %, even nearly dry), and run
+//     fluid + stored, within 2 % (measured: 3e-4 and 3e-5; before the contacts counted their
+//     springs' truncation and release, the inertial point missed by 0.5 %), and run
 //     with overlaps below 1 % of d once the start-up transient is over;
 //   - the hard case eta_f = 10^3 (I/J = 10^-3) runs at a step ~30 x beyond the explicit drag
 //     limit with no NaN, overlaps below 1 % of d, and closes the balance too;
@@ -165,7 +165,7 @@ TEST(ViscousShear, InertialPointClosesTheEnergyBalance) {
   EXPECT_LT(w.max_overlap, 0.01);
   EXPECT_GT(w.drag, 0.0);
   EXPECT_GT(w.fluid, 0.0);
-  EXPECT_LT(std::abs(w.grains()), 2e-2);  // measured ~0.5 %: the contacts' O(dt^2)
+  EXPECT_LT(std::abs(w.grains()), 2e-2);  // measured 3e-5
   // The fluid carries little here; its own balance against what it carries:
   EXPECT_LT(std::abs(w.fluid_balance()) * w.injected,
             1e-2 * (std::abs(w.fluid_walls) + std::abs(w.to_grains) + w.fluid));

@@ -95,13 +95,31 @@ TEST(ContactLaw, CoulombSticksBelowAndSaturatesAtMuFn) {
   EXPECT_TRUE(saturated);
 }
 
-TEST(ContactLaw, DissipatedPowerIsNonNegative) {
+TEST(ContactLaw, DissipatedPowerClosesThePairsLedger) {
+  // Per evaluation: the power the pair's forces take from the grains' motion equals what the
+  // normal spring and the tangential spring store plus what is dissipated, with the spring's
+  // truncation while sliding counted as dissipation and its growth as storage. Over a whole
+  // contact, closed by the release of the last spring energy (as when a pair opens), the
+  // dissipation is non-negative.
   LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
-  double xi = 0.0;
+  const double dt = 1e-4, ri = 0.5, rj = 0.5;
+  double xi = 0.0, dissipated = 0.0;
+  int sliding = 0;
   for (int k = 0; k < 1000; ++k) {
     const double a = 0.01 * k;
-    const auto r = luding_contact(c, std::cos(a) * 0.999, std::sin(a) * 0.999, 0.999, 0.5, 0.5,
-                                  std::sin(3 * a), std::cos(2 * a), 0.3, -0.7, 1e-4, xi);
-    EXPECT_GE(r.power_dissipated, -1e-12);
+    const double dx = std::cos(a) * 0.999, dy = std::sin(a) * 0.999, dist = 0.999;
+    const double dvx = std::sin(3 * a), dvy = std::cos(2 * a), wi = 0.3, wj = -0.7;
+    const double xi_old = xi;
+    const auto r = luding_contact(c, dx, dy, dist, ri, rj, dvx, dvy, wi, wj, dt, xi);
+    const double nx = dx / dist, ny = dy / dist, overlap = ri + rj - dist;
+    const double taken = -(r.fx * dvx + r.fy * dvy + r.torque_i * wi + r.torque_j * wj);
+    const double normal_spring = -c.kn * overlap * (dvx * nx + dvy * ny);  // power it takes
+    const double tangential_spring = 0.5 * c.kt * (xi * xi - xi_old * xi_old) / dt;
+    EXPECT_NEAR(r.power_dissipated, taken - normal_spring - tangential_spring,
+                1e-9 * (std::abs(taken) + std::abs(normal_spring) + 1.0));
+    dissipated += r.power_dissipated * dt;
+    sliding += r.sliding;
   }
+  EXPECT_GT(sliding, 0);
+  EXPECT_GE(dissipated + 0.5 * c.kt * xi * xi, 0.0);
 }
