@@ -6,8 +6,9 @@
 //     within 2 % of the injected energy;
 //   - the run agrees with its dt/2 reference: the wall friction tau/P over the window within
 //     2 % and the final gap within 10^-3 d. From the same state over a window this short the
-//     two trajectories differ by the scheme's error only (second order), not yet by chaos;
-//     the collisional flow at kn = 10^5 decorrelates sooner, and its gap is held to 10^-2 d.
+//     two trajectories differ by the scheme's error only (second order), not yet by chaos.
+//     Dense and collisional flows at I >= 0.05 decorrelate within ~10^4 steps: their window
+//     is 2000 steps (kn = 10^5 keeps 20000, with its gap held to 10^-2 d).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -91,4 +92,24 @@ TEST(HardCasesReference, FrictionlessGasLikeFlow) {
   s.restitution = 0.1;
   s.shear_rate = 0.5;
   check({"mu_p = 0, e = 0.1, I = 0.5", s, 2000, 0.05});
+}
+
+TEST(HardCasesReference, WallGrainOverlappingABulkGrainAtTheStart) {
+  ShearCellSpec s;
+  s.shear_rate = 0.05;
+  s.before_compress = [](Scene& scene) {  // a bulk grain 30 % of a diameter into a wall grain
+    Particles& p = scene.particles;
+    const std::uint32_t w = scene.walls.bottom.grains[3];
+    const std::size_t b = p.bulk_begin;
+    p.x[b] = p.x[w];
+    p.y[b] = p.y[w] + p.radius[w] + p.radius[b] - 0.6 * std::min(p.radius[w], p.radius[b]);
+  };
+  check({"wall grain overlapping a bulk grain, I = 0.05", s, 2000, 0.01});
+}
+
+TEST(HardCasesReference, SuddenTenfoldPressureJump) {
+  ShearCellSpec s;
+  s.shear_rate = 0.05;
+  s.pressure_after_start = 10.0;  // the load jumps as the shear starts
+  check({"pressure jump to 10 P, I = 0.05", s, 2000, 0.02});
 }

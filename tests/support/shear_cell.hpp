@@ -3,6 +3,7 @@
 // (integrator.hpp): walls -> contacts + drag + films + fluid + change of stored energy.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "engine/contact_forces.hpp"
@@ -19,6 +20,9 @@ struct ShearCellSpec {
   bool films = false;                ///< lubrication
   double film_delta = 0.05;          ///< lubrication regularisation [d]
   double shear_rate = 0.01;
+  double pressure_after_start = 1.0;  ///< imposed P once the shear starts (a jump if != 1)
+  /// Applied to the loose cell before compression (e.g. to plant an overlap); may be empty.
+  std::function<void(Scene&)> before_compress;
 };
 
 /// The cell, compressed dry to a jammed packing, then with the fluid terms and the shear on.
@@ -35,6 +39,7 @@ struct ShearCell {
     s = make_shear_cell(cp);
     s.dt = contact_limited_dt(contact, cp.d_min, spec.dt_fraction);
     pipeline.add(std::make_unique<ContactForces>(contact));
+    if (spec.before_compress) spec.before_compress(s);
     compress_to_jammed(s, pipeline, CompressParams{});
     if (spec.viscosity > 0.0) {
       FluidParams fluid;
@@ -48,6 +53,7 @@ struct ShearCell {
       }
     }
     start_shear(s, pipeline, spec.shear_rate);
+    s.walls.pressure = spec.pressure_after_start;
   }
   const ContactForces& contacts() const { return *pipeline.find<ContactForces>(); }
   /// Grains' kinetic energy, contacts' elastic energy, the top wall's y-motion (the load's
