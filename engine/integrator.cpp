@@ -24,8 +24,9 @@ double contact_limited_dt(const LudingParams& c, double d_min, double fraction) 
   return fraction * smallest_contact_time(c, d_min);
 }
 
-void compute_forces(Scene& s, StepPipeline& pipeline) {
-  s.forces.clear();
+namespace {
+/// compute_forces without the clear, for a caller that has already zeroed s.forces.
+void accumulate_forces(Scene& s, StepPipeline& pipeline) {
   for (std::size_t k = 0; k < pipeline.terms.size(); ++k)
     pipeline.power[k] = pipeline.terms[k]->accumulate(s);
   Walls& w = s.walls;
@@ -38,6 +39,12 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
     pipeline.injected_power += fluid.wall_power(s);
     pipeline.fluid_power = fluid.dissipated_power();
   }
+}
+}  // namespace
+
+void compute_forces(Scene& s, StepPipeline& pipeline) {
+  s.forces.clear();
+  accumulate_forces(s, pipeline);
 }
 
 namespace {
@@ -52,14 +59,6 @@ void kick(std::size_t n, double h, double* __restrict v, const double* __restric
           const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) v[i] += f[i] * inv[i] * h;
 }
-/// saved = v, then v += f inv h: the predictor kick fused with the save of the half step.
-void kick_saving(std::size_t n, double h, double* __restrict v, double* __restrict saved,
-                 const double* __restrict f, const double* __restrict inv) {
-  for (std::size_t i = 0; i < n; ++i) {
-    saved[i] = v[i];
-    v[i] += f[i] * inv[i] * h;
-  }
-}
 /// v = saved + f inv h: the closing kick from the saved half step (the same arithmetic as
 /// restoring v = saved, then v += f inv h).
 void kick_from(std::size_t n, double h, double* __restrict v, const double* __restrict saved,
@@ -67,22 +66,82 @@ void kick_from(std::size_t n, double h, double* __restrict v, const double* __re
   for (std::size_t i = 0; i < n; ++i) v[i] = saved[i] + f[i] * inv[i] * h;
 }
 
-void dry_kick(Particles& p, const Forces& f, double h) {
-  const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
-  kick(n, h, p.vx.data() + b, f.fx.data() + b, p.inv_mass.data() + b);
-  kick(n, h, p.vy.data() + b, f.fy.data() + b, p.inv_mass.data() + b);
-  kick(n, h, p.omega.data() + b, f.torque.data() + b, p.inv_inertia.data() + b);
+// The dry step's opening (steps 1, 3 and 4: half kick, drift, predictor) in one pass per
+// component instead of three, with the same arithmetic, so bit-identical to the separate loops:
+//   dv = f inv h;  saved = v + dv (half step);  q += saved dt;  v = saved + dv (predicted);
+//   f = 0, since the predictor is the last reader of F(t) (the forces are recomputed next).
+/// x component: the drift folds x into [0, lx) as drift_x does.
+void open_x(std::size_t n, double h, double dt, double lx, double* __restrict x,
+            double* __restrict v, double* __restrict saved, double* __restrict f,
+            const double* __restrict inv) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dv = f[i] * inv[i] * h;
+    const double vh = v[i] + dv;
+    const double xn = x[i] + vh * dt;
+    double shift = 0.0;
+    if (xn >= lx) shift = lx;
+    if (xn < 0.0) shift = -lx;
+    x[i] = xn - shift;
+    saved[i] = vh;
+    v[i] = vh + dv;
+    f[i] = 0.0;
+  }
+}
+/// y component.
+void open_y(std::size_t n, double h, double dt, double* __restrict y, double* __restrict v,
+            double* __restrict saved, double* __restrict f, const double* __restrict inv) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dv = f[i] * inv[i] * h;
+    const double vh = v[i] + dv;
+    y[i] += vh * dt;
+    saved[i] = vh;
+    v[i] = vh + dv;
+    f[i] = 0.0;
+  }
+}
+/// Rotation: kicks only (the orientation is not tracked).
+void open_rotation(std::size_t n, double h, double* __restrict w, double* __restrict saved,
+                   double* __restrict torque, const double* __restrict inv) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dw = torque[i] * inv[i] * h;
+    const double wh = w[i] + dw;
+    saved[i] = wh;
+    w[i] = wh + dw;
+    torque[i] = 0.0;
+  }
 }
 
-void dry_kick_saving(Particles& p, const Forces& f, double h, HalfStep& half) {
+/// Steps 1-4 of the dry step for the bulk grains and the wall bodies, leaving s.forces zero.
+void dry_open_step(Scene& s, double dt) {
+  const double h = 0.5 * dt;
+  Particles& p = s.particles;
+  Forces& f = s.forces;
+  HalfStep& half = s.half_step;
+  Walls& w = s.walls;
   const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
   half.vx.resize(n);
   half.vy.resize(n);
   half.omega.resize(n);
-  kick_saving(n, h, p.vx.data() + b, half.vx.data(), f.fx.data() + b, p.inv_mass.data() + b);
-  kick_saving(n, h, p.vy.data() + b, half.vy.data(), f.fy.data() + b, p.inv_mass.data() + b);
-  kick_saving(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
-              p.inv_inertia.data() + b);
+  // The top wall's two half kicks use F(t) (top.fy), so they commute with the bulk's.
+  w.top.vy += w.top_acceleration(s.box) * h;
+  half.top_vy = w.top.vy;
+  w.impose_shear_velocity();
+  for (WallBody* body : {&w.bottom, &w.top}) {
+    body->x += body->vx * dt;
+    body->y += body->vy * dt;
+  }
+  w.top.vy += w.top_acceleration(s.box) * h;
+  open_x(n, h, dt, s.box.lx, p.x.data() + b, p.vx.data() + b, half.vx.data(), f.fx.data() + b,
+         p.inv_mass.data() + b);
+  open_y(n, h, dt, p.y.data() + b, p.vy.data() + b, half.vy.data(), f.fy.data() + b,
+         p.inv_mass.data() + b);
+  open_rotation(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
+                p.inv_inertia.data() + b);
+  // The wall grains' forces, outside the bulk range.
+  for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
+    std::fill(a->begin(), a->begin() + b, 0.0);
+    std::fill(a->begin() + p.bulk_end, a->end(), 0.0);
+  }
 }
 
 void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half) {
@@ -110,16 +169,37 @@ void drift_y(std::size_t n, double dt, double* __restrict y, const double* __res
   for (std::size_t i = 0; i < n; ++i) y[i] += v[i] * dt;
 }
 
-void half_kick(Scene& s, FluidCoupling* fluid, double h, Kick kind) {
+/// Renumbers the bulk grains in cell order (NeighbourList::sort_due), in the middle of a dry
+/// step: every per-grain array follows (grains, forces, the saved half-step velocities, the
+/// neighbour list with its history). The wall grains keep their indices. Only in the dry
+/// step: FluidCoupling and Lubrication keep per-grain and per-pair state of their own.
+void sort_bulk_grains(Scene& s) {
+  Particles& p = s.particles;
+  const double rmax = *std::max_element(p.radius.begin(), p.radius.end());
+  const std::vector<std::uint32_t> order =
+      spatial_order(p, s.box, 2.0 * rmax + s.neighbours.skin());
+  const std::size_t b = p.bulk_begin;
+  std::vector<std::uint32_t> new_index(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) new_index[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_index[order[k]] = static_cast<std::uint32_t>(b + k);
+  p.permute_bulk(order);
+  s.forces.permute_bulk(b, order);
+  std::vector<std::uint32_t> half_order(order.size());  // the half step is indexed from b
+  for (std::size_t k = 0; k < order.size(); ++k) half_order[k] = order[k] - b;
+  for (auto* v : {&s.half_step.vx, &s.half_step.vy, &s.half_step.omega})
+    permute_range(*v, 0, half_order);
+  s.neighbours.renumber(new_index);
+}
+
+/// Half kick with a fluid: translation with the exact drag; no rotational drag in the paper.
+/// (The dry step has its own fused passes: dry_open_step and dry_kick_from.)
+void half_kick(Scene& s, FluidCoupling& fluid, double h, Kick kind) {
   Particles& p = s.particles;
   const Forces& f = s.forces;
-  if (!fluid) {  // dry: the plain kick
-    dry_kick(p, f, h);
-  } else {  // translation with the exact drag; no rotational drag in the paper
-    fluid->kick(s, h, kind == Kick::record);
-    const std::size_t b = p.bulk_begin;
-    kick(p.bulk_end - b, h, p.omega.data() + b, f.torque.data() + b, p.inv_inertia.data() + b);
-  }
+  fluid.kick(s, h, kind == Kick::record);
+  const std::size_t b = p.bulk_begin;
+  kick(p.bulk_end - b, h, p.omega.data() + b, f.torque.data() + b, p.inv_inertia.data() + b);
   s.walls.top.vy += s.walls.top_acceleration(s.box) * h;
 }
 
@@ -140,33 +220,39 @@ void advance(Scene& s, StepPipeline& pipeline) {
   const double dt = s.dt;
   Particles& p = s.particles;
   FluidCoupling* fluid = pipeline.fluid.get();
-  half_kick(s, fluid, 0.5 * dt, Kick::record);
-  s.walls.impose_shear_velocity();
-  drift(s, dt);
-  if (fluid) fluid->sync_walls(s);
   // Dashpots need the velocity at the end of the step: predict it with the old forces, then
   // correct from the half-step velocity with the new ones. This keeps velocity-dependent
   // forces second order (the half-step velocity alone would lag by dt/2: first order).
   HalfStep& half = s.half_step;
-  half.top_vy = s.walls.top.vy;
   if (fluid) {
+    half_kick(s, *fluid, 0.5 * dt, Kick::record);
+    s.walls.impose_shear_velocity();
+    drift(s, dt);
+    fluid->sync_walls(s);
+    half.top_vy = s.walls.top.vy;
     half.vx.assign(p.vx.begin() + p.bulk_begin, p.vx.begin() + p.bulk_end);
     half.vy.assign(p.vy.begin() + p.bulk_begin, p.vy.begin() + p.bulk_end);
     half.omega.assign(p.omega.begin() + p.bulk_begin, p.omega.begin() + p.bulk_end);
-    half_kick(s, fluid, 0.5 * dt, Kick::predict);
-  } else {  // dry: the save is fused into the predictor kick (bit-identical)
-    dry_kick_saving(p, s.forces, 0.5 * dt, half);
-    s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);
+    half_kick(s, *fluid, 0.5 * dt, Kick::predict);
+  } else {  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
+    dry_open_step(s, dt);
   }
   s.walls.place_grains(p, s.box);
-  if (s.neighbours.needs_rebuild(p, s.box)) s.neighbours.build(p, s.box);
-  compute_forces(s, pipeline);
+  if (s.neighbours.needs_rebuild(p, s.box)) {
+    if (!fluid && !pipeline.lubrication && s.neighbours.sort_due(bulk_count(s)))
+      sort_bulk_grains(s);
+    s.neighbours.build(p, s.box);
+  }
+  if (fluid)
+    compute_forces(s, pipeline);
+  else
+    accumulate_forces(s, pipeline);  // dry_open_step left the forces zero
   s.walls.top.vy = half.top_vy;
   if (fluid) {
     std::copy(half.vx.begin(), half.vx.end(), p.vx.begin() + p.bulk_begin);
     std::copy(half.vy.begin(), half.vy.end(), p.vy.begin() + p.bulk_begin);
     std::copy(half.omega.begin(), half.omega.end(), p.omega.begin() + p.bulk_begin);
-    half_kick(s, fluid, 0.5 * dt, Kick::record);
+    half_kick(s, *fluid, 0.5 * dt, Kick::record);
   } else {  // dry: the restore is fused into the closing kick (bit-identical)
     dry_kick_from(p, s.forces, 0.5 * dt, half);
     s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);

@@ -129,6 +129,58 @@ void NeighbourList::restore(std::vector<std::uint32_t> first_, std::vector<std::
   builds_ = builds;
 }
 
+void NeighbourList::renumber(const std::vector<std::uint32_t>& new_index) {
+  // Each pair as (low, high) in the new numbering, packed in one key, sorted into row order.
+  const std::size_t m = first.size();
+  std::vector<std::uint64_t> key(m);
+  std::vector<std::uint32_t> by_key(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const std::uint64_t a = new_index[first[k]], b = new_index[second[k]];
+    key[k] = a < b ? (a << 32 | b) : (b << 32 | a);
+    by_key[k] = static_cast<std::uint32_t>(k);
+  }
+  std::sort(by_key.begin(), by_key.end(),
+            [&](std::uint32_t u, std::uint32_t v) { return key[u] < key[v]; });
+  const std::vector<double> old_history = std::move(history);
+  history.resize(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::uint32_t k = by_key[q];
+    first[q] = static_cast<std::uint32_t>(key[k] >> 32);
+    second[q] = static_cast<std::uint32_t>(key[k] & 0xffffffffu);
+    history[q] = old_history[k];
+  }
+  for (std::vector<double>* v : {&x_built_, &y_built_}) {
+    if (v->size() != new_index.size()) continue;  // never built: nothing to follow
+    const std::vector<double> old = *v;
+    for (std::size_t i = 0; i < old.size(); ++i) (*v)[new_index[i]] = old[i];
+  }
+}
+
+std::vector<std::uint32_t> spatial_order(const Particles& p, const Box& box, double cell) {
+  const std::size_t b = p.bulk_begin, e = p.bulk_end;
+  if (b == e) return {};
+  double ymin = 1e300, ymax = -1e300;
+  for (std::size_t i = b; i < e; ++i) {
+    ymin = std::min(ymin, p.y[i]);
+    ymax = std::max(ymax, p.y[i]);
+  }
+  const std::size_t ncx = std::max<std::size_t>(1, static_cast<std::size_t>(box.lx / cell));
+  const std::size_t ncy = static_cast<std::size_t>((ymax - ymin) / cell) + 1;
+  const double cell_w = box.lx / static_cast<double>(ncx);  // equal columns, as in build()
+  const bool x_major = box.lx >= ymax - ymin;
+  std::vector<std::uint32_t> key(e - b), start((ncx * ncy) + 1, 0);
+  for (std::size_t i = b; i < e; ++i) {
+    const std::size_t cx = std::min(static_cast<std::size_t>(box.fold_x(p.x[i]) / cell_w), ncx - 1);
+    const std::size_t cy = std::min(static_cast<std::size_t>((p.y[i] - ymin) / cell), ncy - 1);
+    key[i - b] = static_cast<std::uint32_t>(x_major ? cx * ncy + cy : cy * ncx + cx);
+    ++start[key[i - b] + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  std::vector<std::uint32_t> order(e - b);
+  for (std::size_t i = b; i < e; ++i) order[start[key[i - b]]++] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
                                                                        const Box& box,
                                                                        double reach_gap) {

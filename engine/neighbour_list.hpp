@@ -34,6 +34,22 @@ class NeighbourList {
   std::size_t size() const { return first.size(); }
   std::size_t builds() const { return builds_; }
 
+  /// Spatial sorting (the caller's job, see advance()): every sort_every_builds builds, a
+  /// system of at least sort_min_grains bulk grains is renumbered in cell order
+  /// (spatial_order) before the build, so that the two grains of a pair are near in memory
+  /// (at N = 16000, 27 % fewer L1 read misses and ~8 % less time than the preparation's
+  /// row-by-row order). Shear mixes the order again only slowly: neighbours drift apart by
+  /// about one cell column per unit strain, and 50 builds are ~0.2 strain. Smaller systems fit
+  /// in the caches anyway: there the sort buys nothing, and they keep their numbering.
+  static constexpr std::size_t sort_every_builds = 50, sort_min_grains = 4096;
+  /// True when the coming build should be preceded by a spatial sort.
+  bool sort_due(std::size_t bulk_grains) const {
+    return bulk_grains >= sort_min_grains && builds_ % sort_every_builds == 0;
+  }
+  /// Follows a renumbering of the grains, new_index[old] = new: pairs (re-sorted into the
+  /// list's order), their history and the build positions move with their grains.
+  void renumber(const std::vector<std::uint32_t>& new_index);
+
   // The pairs, grouped by first index (ascending); history[k] belongs to pair k.
   std::vector<std::uint32_t> first, second;
   std::vector<double> history;
@@ -46,6 +62,12 @@ class NeighbourList {
   // Scratch kept between builds to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_grains_, row_start_;
 };
+
+/// The bulk grains [bulk_begin, bulk_end) in cell order: cells of side about `cell` (equal
+/// columns along the period), taken along the longer side of the box first (columns when L_x
+/// exceeds the height); stable, so deterministic. The result is the `order` of
+/// Particles::permute_bulk.
+std::vector<std::uint32_t> spatial_order(const Particles& p, const Box& box, double cell);
 
 /// All pairs with gap below `skin` by brute force (for tests): (i, j) with i < j.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,

@@ -25,6 +25,16 @@ std::size_t Particles::add(double x0, double y0, double d, Kind k) {
   return i;
 }
 
+void Particles::permute_bulk(const std::vector<std::uint32_t>& order) {
+  for (auto* v : {&x, &y, &vx, &vy, &omega, &radius, &mass, &inv_mass, &inv_inertia})
+    permute_range(*v, bulk_begin, order);
+  permute_range(kind, bulk_begin, order);
+}
+
+void Forces::permute_bulk(std::size_t begin, const std::vector<std::uint32_t>& order) {
+  for (auto* v : {&fx, &fy, &torque}) permute_range(*v, begin, order);
+}
+
 void Forces::clear() {
   std::fill(fx.begin(), fx.end(), 0.0);
   std::fill(fy.begin(), fy.end(), 0.0);

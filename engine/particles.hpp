@@ -27,7 +27,18 @@ struct Particles {
   /// Appends a grain of diameter d at rest; sets mass and inertia of a disk of density 1.
   std::size_t add(double x0, double y0, double d, Kind k);
   bool is_bulk(std::size_t i) const { return kind[i] == Kind::bulk; }
+  /// Renumbers the bulk grains: the new grain bulk_begin + k is the old grain order[k], for
+  /// `order` a permutation of [bulk_begin, bulk_end). Wall grains keep their indices, so the
+  /// layout (bottom wall, bulk, top wall) and the walls' grain lists stay valid.
+  void permute_bulk(const std::vector<std::uint32_t>& order);
 };
+
+/// v[begin + k] = (old) v[order[k]] for every k: the renumbering of permute_bulk on one array.
+template <class T>
+void permute_range(std::vector<T>& v, std::size_t begin, const std::vector<std::uint32_t>& order) {
+  std::vector<T> old(v.begin() + begin, v.begin() + begin + order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) v[begin + k] = old[order[k] - begin];
+}
 
 /// The force accumulator, zeroed every step and kept apart from the state (what a term adds
 /// is not what a particle is).
@@ -35,6 +46,8 @@ struct Forces {
   std::vector<double> fx, fy, torque;
   void resize(std::size_t n) { fx.assign(n, 0.0); fy.assign(n, 0.0); torque.assign(n, 0.0); }
   void clear();
+  /// The renumbering of Particles::permute_bulk (same `order`, bulk range from `begin`).
+  void permute_bulk(std::size_t begin, const std::vector<std::uint32_t>& order);
 };
 
 }  // namespace densus

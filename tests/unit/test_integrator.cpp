@@ -2,6 +2,7 @@
 // Newton's third law, momentum and angular momentum balance.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/preparation.hpp"
@@ -122,4 +123,73 @@ TEST(Integrator, NewtonThirdLawAndMomentumBalance) {
     EXPECT_LT(std::abs(fy), 1e-12 * scale);
     EXPECT_LT(std::abs(lz), 1e-12 * scale * 100.0);  // arms up to ~100
   }
+}
+
+TEST(Integrator, SpatialSortKeepsThePhysics) {
+  // A dense random cluster of sort_min_grains free grains, advanced twice from the same state
+  // built sort_every_builds times (a) or once more (b): a's next rebuild renumbers the grains
+  // in cell order, with contact history to carry; b's does not. The grains, matched by their
+  // (distinct, random) radii, must follow the same trajectories up to the round-off of the
+  // reordered force sums, and a's list must equal brute force after the sort.
+  const LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
+  const std::size_t n = NeighbourList::sort_min_grains;
+  auto make = [&] {
+    Scene s = scenes::free_grains(400.0);
+    Rng rng(21);
+    for (std::size_t k = 0; k < n; ++k) {
+      s.particles.add(rng.uniform(10, 390), rng.uniform(0, 14), rng.uniform(0.5, 1.5), Kind::bulk);
+      s.particles.vx.back() = rng.uniform(-1, 1);
+      s.particles.vy.back() = rng.uniform(-1, 1);
+      s.particles.omega.back() = rng.uniform(-1, 1);
+    }
+    s.particles.bulk_begin = 0;
+    s.particles.bulk_end = n;
+    s.forces.resize(n);
+    s.dt = 1e-4;
+    return s;
+  };
+  Scene a = make(), b = make();
+  StepPipeline pa = scenes::contacts_only(c), pb = scenes::contacts_only(c);
+  for (std::size_t k = 0; k < NeighbourList::sort_every_builds; ++k) {
+    a.neighbours.build(a.particles, a.box);
+    b.neighbours.build(b.particles, b.box);
+  }
+  b.neighbours.build(b.particles, b.box);
+  compute_forces(a, pa);
+  compute_forces(b, pb);
+  int steps = 0;
+  for (; a.neighbours.builds() == NeighbourList::sort_every_builds || steps < 20; ++steps) {
+    ASSERT_LT(steps, 5000) << "no rebuild";
+    advance(a, pa);
+    advance(b, pb);
+  }
+  EXPECT_LT(b.neighbours.builds(), 2 * NeighbourList::sort_every_builds);  // b never sorted
+  EXPECT_GT(pa.find<ContactForces>()->contacts, n / 4);  // a dense cluster: many contacts
+  EXPECT_EQ(pa.find<ContactForces>()->contacts, pb.find<ContactForces>()->contacts);
+  std::size_t renumbered = 0;
+  for (std::size_t i = 0; i < n; ++i) renumbered += a.particles.radius[i] != b.particles.radius[i];
+  EXPECT_GT(renumbered, n / 2);
+  auto by_radius = [](const Particles& p) {
+    std::vector<std::size_t> idx(p.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](auto u, auto v) { return p.radius[u] < p.radius[v]; });
+    return idx;
+  };
+  const auto ia = by_radius(a.particles), ib = by_radius(b.particles);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = ia[k], j = ib[k];
+    ASSERT_EQ(a.particles.radius[i], b.particles.radius[j]);
+    EXPECT_NEAR(a.particles.x[i], b.particles.x[j], 1e-12);
+    EXPECT_NEAR(a.particles.y[i], b.particles.y[j], 1e-12);
+    EXPECT_NEAR(a.particles.vx[i], b.particles.vx[j], 1e-9);
+    EXPECT_NEAR(a.particles.vy[i], b.particles.vy[j], 1e-9);
+    EXPECT_NEAR(a.particles.omega[i], b.particles.omega[j], 1e-9);
+  }
+  auto expected = brute_force_pairs(a.particles, a.box, a.neighbours.skin());
+  std::sort(expected.begin(), expected.end());
+  a.neighbours.build(a.particles, a.box);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> got;
+  for (std::size_t k = 0; k < a.neighbours.size(); ++k)
+    got.emplace_back(a.neighbours.first[k], a.neighbours.second[k]);
+  EXPECT_EQ(got, expected);
 }

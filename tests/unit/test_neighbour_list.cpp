@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/neighbour_list.hpp"
 #include "engine/rng.hpp"
@@ -64,6 +65,48 @@ TEST(NeighbourList, HistorySurvivesRebuild) {
     kept += (nl.history[k] == tag);
   }
   EXPECT_GT(kept, nl.size() / 2);
+}
+
+TEST(NeighbourList, RenumberFollowsTheGrains) {
+  // A permutation of the bulk grains: the renumbered list is the list of the renumbered
+  // particles, history included, in the list's order; the next build carries it on.
+  Rng rng(5);
+  const Box box{20.0};
+  Particles p = random_cell(rng, 300, 20.0, 15.0);
+  NeighbourList nl(0.3);
+  nl.build(p, box);
+  for (std::size_t k = 0; k < nl.size(); ++k) nl.history[k] = p.radius[nl.first[k]] * p.radius[nl.second[k]];
+  const std::vector<std::uint32_t> order = spatial_order(p, box, 1.8);
+  ASSERT_EQ(order.size(), p.bulk_end - p.bulk_begin);
+  std::vector<std::uint32_t> new_index(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) new_index[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_index[order[k]] = static_cast<std::uint32_t>(p.bulk_begin + k);
+  std::vector<std::uint32_t> seen(new_index);  // a permutation of the bulk range
+  std::sort(seen.begin(), seen.end());
+  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_EQ(seen[i], i);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) moved += new_index[i] != i;
+  EXPECT_GT(moved, 100u);  // random placement: the cell order really renumbers
+  // Cell order: 11 equal columns along x first (the cell is wider than tall here).
+  auto column = [&](std::uint32_t i) { return std::floor(p.x[i] / (20.0 / 11)); };
+  for (std::size_t k = 1; k < order.size(); ++k)
+    EXPECT_LE(column(order[k - 1]), column(order[k]));
+
+  p.permute_bulk(order);
+  nl.renumber(new_index);
+  auto expected = brute_force_pairs(p, box, 0.3);
+  std::sort(expected.begin(), expected.end());
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> got;
+  for (std::size_t k = 0; k < nl.size(); ++k) {
+    got.emplace_back(nl.first[k], nl.second[k]);
+    EXPECT_EQ(nl.history[k], p.radius[nl.first[k]] * p.radius[nl.second[k]]);
+  }
+  EXPECT_EQ(got, expected);  // same pairs, and already in the list's (first, second) order
+  EXPECT_FALSE(nl.needs_rebuild(p, box));  // the build positions followed the grains
+  nl.build(p, box);
+  for (std::size_t k = 0; k < nl.size(); ++k)
+    EXPECT_EQ(nl.history[k], p.radius[nl.first[k]] * p.radius[nl.second[k]]);
 }
 
 #include "engine/walls.hpp"
