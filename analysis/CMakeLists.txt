@@ -11,3 +11,14 @@ if(ANALYSIS_SOURCES)
     target_link_libraries(${name} PRIVATE densus_analysis)
   endforeach()
 endif()
+
+# The fitted constants against the paper's (issue 6 (b), (c); check_constants.sh), on the
+# results that `make figures` wrote. Skipped (exit 77) when that tier has not been run. Both
+# are outside `make test` (-LE "paper|tier_results"): `ctest -L tier_results` or `-L paper`.
+foreach(tier quick paper)
+  add_test(NAME constants.${tier}
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh
+      ${CMAKE_SOURCE_DIR}/results/${tier}/tables ${tier})
+endforeach()
+set_tests_properties(constants.quick PROPERTIES LABELS tier_results SKIP_RETURN_CODE 77)
+set_tests_properties(constants.paper PROPERTIES LABELS paper SKIP_RETURN_CODE 77)

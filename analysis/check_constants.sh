@@ -1,0 +1,75 @@
+#!/bin/sh
+# analysis/check_constants.sh TABLES TIER: do the fitted constants of a tier reproduce the
+# paper's (issue 6 (b), (c))? Reads TABLES/constants.tsv and TABLES/curves_K.tsv (densus_fit)
+# and TABLES/collapse.tsv, prints one line per check, and exits 0 when all hold, 1 when one
+# fails, 77 (CTest's "skipped") when the tier's results do not exist.
+#
+# The paper's values (PRL 109, 118305) live only here and in the figures' annotations.
+# Tolerances:
+#   quick:  alpha +- 15 %, phi_c +- 0.005, b +- 15 %, mu_c +- 0.02, and the fitted mu(K)
+#           within 0.02 of the paper's over the K range of curves_K.tsv (the data's, with the
+#           figure margins; mu_F and sqrt_K0 are judged through it: they are strongly
+#           correlated); the collapse test passes.
+#   paper:  alpha +- 0.03, phi_c +- 0.002, b +- 0.03, mu_c +- 0.01, mu(K) within 0.01.
+set -eu
+[ $# -eq 2 ] || { echo "usage: check_constants.sh TABLES quick|paper" >&2; exit 2; }
+tables=$1
+tier=$2
+case "$tier" in
+  quick) tol="0.15r 0.005 0.15r 0.02 0.02" ;;
+  paper) tol="0.03 0.002 0.03 0.01 0.01" ;;
+  *) echo "check_constants.sh: unknown tier '$tier'" >&2; exit 2 ;;
+esac
+for f in constants.tsv curves_K.tsv collapse.tsv; do
+  if [ ! -s "$tables/$f" ]; then
+    echo "check_constants.sh: no $tier-tier results: $tables/$f is missing (run" \
+      "'make figures TIER=$tier' first); nothing checked"
+    exit 77
+  fi
+done
+
+awk -F'\t' -v tol="$tol" -v tier="$tier" '
+  BEGIN {
+    split("alpha phi_c b mu_c", names, " ")
+    paper["alpha"] = 0.635; paper["phi_c"] = 0.8139; paper["b"] = 0.412; paper["mu_c"] = 0.277
+    paper["mu_F"] = 0.85; paper["sqrt_K0"] = 0.29
+    split(tol, t, " ")
+    fails = 0
+  }
+  /^#/ || NF == 0 { next }
+  FILENAME ~ /constants.tsv$/ && $1 != "name" { value[$1] = $2; err[$1] = $3; next }
+  FILENAME ~ /curves_K.tsv$/ {
+    if ($1 == "K") { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+    K = $(col["K"]); mu = $(col["mu_fit"])
+    if (K > 0) {
+      ref = paper["mu_c"] + (paper["mu_F"] - paper["mu_c"]) / (1 + sqrt(paper["sqrt_K0"]^2 / K))
+      d = mu - ref; if (d < 0) d = -d
+      if (d > worst) { worst = d; worst_K = K }
+      ++curve
+    }
+    next
+  }
+  FILENAME ~ /collapse.tsv$/ && $1 == "pass" { collapse = $2; next }
+  END {
+    for (k = 1; k <= 4; ++k) {
+      n = names[k]
+      if (!(n in value)) { printf "FAIL %s: not in constants.tsv\n", n; ++fails; continue }
+      rel = t[k] ~ /r$/
+      bound = rel ? substr(t[k], 1, length(t[k]) - 1) * paper[n] : t[k] + 0
+      d = value[n] - paper[n]
+      ok = (d <= bound && -d <= bound)
+      printf "%s %-8s %.4g +- %.2g  paper %.4g  |difference| %.3g %s %.3g%s\n",
+             ok ? "ok  " : "FAIL", n, value[n], err[n], paper[n], d < 0 ? -d : d,
+             ok ? "<=" : ">", bound, rel ? " (" substr(t[k], 1, length(t[k]) - 1) * 100 " %)" : ""
+      fails += !ok
+    }
+    ok = curve > 1 && worst <= t[5]
+    printf "%s mu(K)    fitted curve against the paper'"'"'s over the data: max |difference| %.3g at K = %.3g %s %.3g\n",
+           ok ? "ok  " : "FAIL", worst, worst_K, ok ? "<=" : ">", t[5]
+    fails += !ok
+    ok = collapse == 1
+    printf "%s collapse test in K: %s\n", ok ? "ok  " : "FAIL", ok ? "passes" : "fails (collapse.tsv)"
+    fails += !ok
+    printf "%s tier: %d check(s) failed\n", tier, fails
+    exit fails > 0
+  }' "$tables/constants.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv"
