@@ -71,6 +71,10 @@ int main(int argc, char** argv) {
         throw std::runtime_error("cannot lock " + lock_path + ": " + std::strerror(errno));
       }
     }
+    // Holding the lock, this is the only process of the point: a .tmp left by a killed write
+    // of its result, checkpoint or final state is garbage (the files are renamed when whole).
+    for (const std::string& f : {p.output, checkpoint_path(p), state_path(p)})
+      std::filesystem::remove(f + ".tmp");
     RunHooks hooks;
     // On a terminal one line rewritten in place; in a log a line per tenth of the run.
     const bool terminal = isatty(STDERR_FILENO);
