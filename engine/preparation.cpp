@@ -116,16 +116,23 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate) {
   compute_forces(s, pipeline);
 }
 
-std::int64_t relax_dilation(Scene& s, StepPipeline& pipeline, double strain) {
-  if (!pipeline.fluid || strain <= 0.0) return 0;
-  const std::int64_t step0 = s.step;
+bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
+                    const std::function<bool()>& stop) {
+  if (!pipeline.fluid || strain <= 0.0) return true;
   const double end = s.strain + strain;
   pipeline.fluid->set_follow_dilation(true);
   pipeline.fluid->sync_walls(s);
-  while (s.strain < end) advance(s, pipeline);
+  bool complete = true;
+  for (long k = 1; s.strain < end; ++k) {
+    advance(s, pipeline);
+    if (k % 1000 == 0 && stop && stop()) {
+      complete = false;
+      break;
+    }
+  }
   pipeline.fluid->set_follow_dilation(false);
   pipeline.fluid->sync_walls(s);
-  return s.step - step0;
+  return complete;
 }
 
 }  // namespace densus

@@ -3,6 +3,7 @@
 // rough walls, compression under the imposed pressure to a jammed packing, then the start of
 // shear with the affine velocity profile. Everything follows from the seed.
 #include <cstdint>
+#include <functional>
 
 #include "engine/integrator.hpp"
 #include "engine/rng.hpp"
@@ -35,7 +36,9 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate);
 /// Shears for `strain` with the drag's vertical slip taken against the cell's affine dilation
 /// (FluidCoupling::set_follow_dilation), so that the gap reaches its steady value at the
 /// grains' own rate rather than the Darcy rate of the paper's fluid; then restores the paper's
-/// drag. Does nothing when dry. Returns the number of steps.
-std::int64_t relax_dilation(Scene& s, StepPipeline& pipeline, double strain);
+/// drag. Does nothing when dry. `stop`, if given, is polled every 1000 steps; true abandons the
+/// phase (returns false, the scene is then mid-preparation). Returns true when complete.
+bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
+                    const std::function<bool()>& stop = {});
 
 }  // namespace densus

@@ -278,7 +278,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
 }
 
 Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string, double>& loop,
-                    std::map<std::string, std::vector<double>>& series) {
+                    std::map<std::string, std::vector<double>>& series, const RunHooks& hooks) {
   Engine e;
   e.contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
   e.pipeline.add(std::make_unique<ContactForces>(e.contact));
@@ -325,7 +325,10 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
   start_shear(e.scene, e.pipeline, shear_rate);
   // The gap first follows the shear's dilatancy freely (preparation.hpp), so that the samples
   // do not open on a Darcy transient of many strains.
-  relax_dilation(e.scene, e.pipeline, p.dilation_strain);
+  // A stop request here abandons the preparation, which is not checkpointed: rerunning the
+  // point starts it again (what an uninterrupted run would have done).
+  if (!relax_dilation(e.scene, e.pipeline, p.dilation_strain, hooks.should_stop))
+    report.status = "interrupted";
   loop["strain0"] = e.scene.strain;
   loop["step0"] = static_cast<double>(e.scene.step);
   loop["next_sample"] = e.scene.strain + p.sample_strain;
@@ -345,7 +348,8 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   RunReport report;
   std::map<std::string, double> loop;
   std::map<std::string, std::vector<double>> saved;
-  Engine e = build_engine(p, report, loop, saved);
+  Engine e = build_engine(p, report, loop, saved, hooks);
+  if (report.status == "interrupted") return report;
   Scene& s = e.scene;
   ContactForces& contacts = *e.pipeline.find<ContactForces>();
   const ControlNumbers cn = control_numbers(p);

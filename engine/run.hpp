@@ -34,7 +34,8 @@ struct RunReport {
 struct RunHooks {
   /// Called after every sample with (strain done, strain cap).
   std::function<void(double, double)> progress;
-  /// Polled at every sample; true stops the run after a checkpoint (status "interrupted").
+  /// Polled at every sample (true stops the run after a checkpoint) and every 1000 steps of the
+  /// free-dilation preparation (true abandons it, no checkpoint); status "interrupted".
   std::function<bool()> should_stop;
 };
 

@@ -90,7 +90,10 @@ int main(int argc, char** argv) {
     const RunReport r = run_point(p, campaign_text, hooks);
     if (terminal) std::fprintf(stderr, "\n");
     if (r.status == "interrupted") {
-      std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
+      if (std::filesystem::exists(checkpoint_path(p)))
+        std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
+      else
+        std::fprintf(stderr, "densus_run: interrupted during the preparation; nothing kept\n");
       return 130;
     }
     std::printf("wrote %s (%s, from %s): %lld steps, %.1f s, %.2f ns per particle-step\n",

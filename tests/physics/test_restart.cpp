@@ -69,9 +69,10 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 std::vector<std::string> resumed_differences(const RunParams& reference, RunParams p,
                                              int stop_at) {
   p.checkpoint_seconds = 1e-9;
-  int calls = 0;
+  int samples = 0;  // counted by the progress hook: should_stop is also polled in preparation
   RunHooks stop;
-  stop.should_stop = [&] { return ++calls == stop_at; };
+  stop.progress = [&](double, double) { ++samples; };
+  stop.should_stop = [&] { return samples >= stop_at; };
   EXPECT_EQ(run_point(p, "", stop).status, "interrupted");
   EXPECT_EQ(run_point(p).started_from, "checkpoint");
   std::vector<std::string> out;
@@ -157,4 +158,18 @@ TEST(Restart, ContinuationRefusesAStateOfAnotherSize) {
   c.n_grains = 61;
   c.start_from = state_path(a);
   EXPECT_THROW(run_point(c), std::invalid_argument);
+}
+
+TEST(Restart, StopDuringTheFreeDilationKeepsNothingAndARerunCompletes) {
+  RunParams p = small_point("stop_in_preparation");
+  p.I_over_J = 10;  // wet: the run first shears with free dilation (dilation_strain)
+  p.dilation_strain = 0.2;
+  RunHooks stop;
+  stop.should_stop = [] { return true; };  // at the first poll, inside the preparation
+  EXPECT_EQ(run_point(p, "", stop).status, "interrupted");
+  EXPECT_FALSE(std::filesystem::exists(p.output));
+  EXPECT_FALSE(std::filesystem::exists(checkpoint_path(p)));
+  const RunReport r = run_point(p);
+  EXPECT_EQ(r.started_from, "fresh");
+  EXPECT_TRUE(std::filesystem::exists(p.output));
 }
