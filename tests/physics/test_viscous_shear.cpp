@@ -16,59 +16,30 @@
 #include <cstdio>
 #include <memory>
 
-#include "engine/contact_forces.hpp"
-#include "engine/preparation.hpp"
+#include "tests/support/shear_cell.hpp"
 
 namespace densus {
 namespace {
 
-const LudingParams kContacts = luding_from_restitution(1e4, 0.9, 0.4);
-
-/// The jammed packing, prepared once (dry) and copied by each test.
-const Scene& jammed_cell() {
-  static const Scene cell = [] {
-    CellParams cp;
-    cp.n_grains = 200;
-    cp.seed = 7;
-    Scene s = make_shear_cell(cp);
-    s.dt = contact_limited_dt(kContacts, cp.d_min, 1.0 / 50);
-    StepPipeline dry;
-    dry.add(std::make_unique<ContactForces>(kContacts));
-    compress_to_jammed(s, dry, CompressParams{});
-    return s;
-  }();
-  return cell;
-}
-
-/// The jammed cell sheared at gamma_dot in a fluid of viscosity eta, with the default profile
-/// unless told otherwise.
-struct WetRun {
-  Scene s;
-  StepPipeline pipeline;
+/// The cell of every test here: 200 grains, seed 7, kn = 10^4, e = 0.9, mu_p = 0.4, dt = t_c/50
+/// (tests/support/shear_cell.hpp), sheared at gamma_dot in a fluid of viscosity eta, with the
+/// default profile unless told otherwise. The jammed packing is prepared once (dry) and copied.
+struct WetRun : scenes::ShearCell {
   WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}, bool films = false)
-      : s(jammed_cell()) {
-    pipeline.add(std::make_unique<ContactForces>(kContacts));
-    start_shear(s, pipeline, shear_rate);
-    fluid.viscosity = eta;
-    pipeline.fluid = make_fluid_coupling(fluid, DragParams{eta}, s);
-    if (films) pipeline.lubrication = std::make_unique<Lubrication>(LubricationParams{eta});
-    compute_forces(s, pipeline);
+      : ShearCell(spec(eta, shear_rate, fluid, films), jammed_cell()) {}
+
+  static scenes::ShearCellSpec spec(double eta, double shear_rate, const FluidParams& fluid,
+                                    bool films) {
+    scenes::ShearCellSpec c;
+    c.viscosity = eta;
+    c.shear_rate = shear_rate;
+    c.fluid = fluid;
+    c.films = films;
+    return c;
   }
-  const ContactForces& contacts() const { return *pipeline.find<ContactForces>(); }
-  bool finite() const {
-    const Particles& p = s.particles;
-    for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
-      if (!std::isfinite(p.x[i]) || !std::isfinite(p.y[i]) || !std::isfinite(p.vx[i]) ||
-          !std::isfinite(p.vy[i]))
-        return false;
-    return std::isfinite(s.walls.top.y);
-  }
-  /// Energy stored in grains, contacts and the top wall's y-motion. The load's work is in
-  /// injected_power (-P L_x v_y), so its potential P L_x y_top is not counted again here.
-  double stored() const {
-    const WallBody& top = s.walls.top;
-    return kinetic_energy(s) + contact_elastic_energy(s, kContacts) +
-           0.5 * top.mass * top.vy * top.vy;
+  static const Scene& jammed_cell() {
+    static const Scene cell = ShearCell::jammed(scenes::ShearCellSpec{});
+    return cell;
   }
 };
 

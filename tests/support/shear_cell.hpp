@@ -1,10 +1,11 @@
 #pragma once
-// A jammed shear cell for physics tests, and the energy ledger of a window of steps
+// A jammed shear cell for physics tests, dry or wet, and the energy ledger of a window of steps
 // (integrator.hpp): walls -> contacts + drag + films + fluid + change of stored energy.
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <utility>
 
 #include "engine/contact_forces.hpp"
 #include "engine/preparation.hpp"
@@ -19,30 +20,45 @@ struct ShearCellSpec {
   double viscosity = 0.0;            ///< eta_f; 0 = dry
   bool films = false;                ///< lubrication
   double film_delta = 0.05;          ///< lubrication regularisation [d]
+  FluidParams fluid;                 ///< profile settings (its viscosity is set from above)
   double shear_rate = 0.01;
   double pressure_after_start = 1.0;  ///< imposed P once the shear starts (a jump if != 1)
   /// Applied to the loose cell before compression (e.g. to plant an overlap); may be empty.
   std::function<void(Scene&)> before_compress;
 };
 
-/// The cell, compressed dry to a jammed packing, then with the fluid terms and the shear on.
+/// The cell, compressed dry to a jammed packing, then with the shear and the fluid terms on.
 struct ShearCell {
   LudingParams contact;
   Scene s;
   StepPipeline pipeline;
 
-  explicit ShearCell(const ShearCellSpec& spec)
-      : contact(luding_from_restitution(spec.kn, spec.restitution, spec.mu_p)) {
+  /// The jammed packing of `spec` (its grains, seed, contact law and dt), compressed dry:
+  /// several cells may start from one copy of it.
+  static Scene jammed(const ShearCellSpec& spec) {
+    const LudingParams law = luding_from_restitution(spec.kn, spec.restitution, spec.mu_p);
     CellParams cp;
     cp.n_grains = spec.n_grains;
     cp.seed = spec.seed;
-    s = make_shear_cell(cp);
-    s.dt = contact_limited_dt(contact, cp.d_min, spec.dt_fraction);
-    pipeline.add(std::make_unique<ContactForces>(contact));
+    Scene s = make_shear_cell(cp);
+    s.dt = contact_limited_dt(law, cp.d_min, spec.dt_fraction);
+    StepPipeline dry;
+    dry.add(std::make_unique<ContactForces>(law));
     if (spec.before_compress) spec.before_compress(s);
-    compress_to_jammed(s, pipeline, CompressParams{});
+    compress_to_jammed(s, dry, CompressParams{});
+    return s;
+  }
+
+  explicit ShearCell(const ShearCellSpec& spec) : ShearCell(spec, jammed(spec)) {}
+
+  /// Starts from `jammed_scene`, a packing made by jammed() with the same spec.
+  ShearCell(const ShearCellSpec& spec, Scene jammed_scene)
+      : contact(luding_from_restitution(spec.kn, spec.restitution, spec.mu_p)),
+        s(std::move(jammed_scene)) {
+    pipeline.add(std::make_unique<ContactForces>(contact));
+    start_shear(s, pipeline, spec.shear_rate);
     if (spec.viscosity > 0.0) {
-      FluidParams fluid;
+      FluidParams fluid = spec.fluid;
       fluid.viscosity = spec.viscosity;
       pipeline.fluid = make_fluid_coupling(fluid, DragParams{spec.viscosity}, s);
       if (spec.films) {
@@ -51,8 +67,8 @@ struct ShearCell {
         lp.delta = spec.film_delta;
         pipeline.lubrication = std::make_unique<Lubrication>(lp);
       }
+      compute_forces(s, pipeline);
     }
-    start_shear(s, pipeline, spec.shear_rate);
     s.walls.pressure = spec.pressure_after_start;
   }
   const ContactForces& contacts() const { return *pipeline.find<ContactForces>(); }
