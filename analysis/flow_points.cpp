@@ -32,6 +32,16 @@ FlowPoints read_flow_points(const std::string& path) {
   require_positive(p.phi_err, "phi_err");
   require_positive(p.mu_err, "mu_err");
   if (p.size() == 0) throw TableError(path + ": the points table has no data rows");
+  if (table.has_column("pressure") && table.has_column("wall_pressure")) {
+    const std::vector<double> band = table.numeric_column("pressure");
+    const std::vector<double> wall = table.numeric_column("wall_pressure");
+    for (std::size_t r = 0; r < band.size(); ++r)
+      if (!(std::abs(band[r] / wall[r] - 1.0) <= kPressureImbalance))
+        p.warnings.push_back(path + ":" + std::to_string(table.line_of_row(r)) +
+                             ": the band's P^p = " + format_number(band[r]) +
+                             " differs from the wall's load " + format_number(wall[r]) +
+                             " by more than 10 %: not yet steady (kept in the fits)");
+  }
   return p;
 }
 

@@ -17,9 +17,17 @@ struct FlowPoints {
   std::vector<double> J;             ///< viscous number
   std::vector<double> phi, phi_err;  ///< volume fraction and its standard error
   std::vector<double> mu, mu_err;    ///< friction coefficient tau/P and its standard error
+  /// Rows whose band pressure differs from the wall's load by more than kPressureImbalance
+  /// (when the table has `pressure` and `wall_pressure`): in a steady state momentum balance
+  /// makes them equal, so such a point is still relaxing (e.g. the viscous regime's Darcy
+  /// transient). Reported as "file:line: message", not dropped.
+  std::vector<std::string> warnings;
 
   std::size_t size() const { return I.size(); }
 };
+
+/// |P_band / P_wall - 1| beyond which a point is reported as not yet steady.
+inline constexpr double kPressureImbalance = 0.1;
 
 /// Reads and checks the points table; errors name the file, line and column.
 FlowPoints read_flow_points(const std::string& path);

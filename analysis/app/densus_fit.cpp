@@ -195,6 +195,8 @@ int run(const Options& o) {
   const std::size_t n_families = da::group_families(points.I_over_J).size();
   std::printf("densus_fit: %zu points in %zu I/J families from %s\n", points.size(), n_families,
               o.points.c_str());
+  for (const std::string& w : points.warnings)
+    std::fprintf(stderr, "densus_fit: warning: %s\n", w.c_str());
 
   const da::MasterCurveFit global = da::fit_master_curves(points, da::Scaling::K, o.nlls);
   const da::RheologyConstants& c = global.constants;

@@ -5,8 +5,9 @@
 // then for each observable its block-averaged mean and standard error `<name>_err`:
 // I (inertial number, measured), J (viscous number), K (= J + alpha I^2, alpha from the run),
 // stokes (I^2/J; -1 when dry), phi (volume fraction of the central band), mu (tau^p/P^p),
-// shear_rate, pressure (P^p), contacts (per grain), sliding (fraction); the fractions of the
-// dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
+// shear_rate, pressure (P^p of the band), wall_pressure (the top wall's load: in a steady state
+// momentum balance makes the two equal), contacts (per grain), sliding (fraction); the
+// fractions of the dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
 // (0 for a term the run did not have); then alpha, status, n_grains, seed, and the run's
 // cost: wall_seconds, steps, particle_steps (steps x bulk grains). --param=KEY (repeatable)
 // appends the run parameter KEY as it was given (e.g. kn, dt_fraction). A file without a
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
       {"I", "inertial_number"}, {"J", "viscous_number"}, {"K", "K"},
       {"stokes", "stokes_number"}, {"phi", "phi"}, {"mu", "mu"},
       {"shear_rate", "shear_rate"}, {"pressure", "pressure"},
+      {"wall_pressure", "cell.normal_stress_top"},
       {"contacts", "contacts_per_grain"}, {"sliding", "sliding_fraction"},
       {"frac_contacts", "fraction_contacts"}, {"frac_drag", "fraction_drag"},
       {"frac_lubrication", "fraction_lubrication"}, {"frac_fluid", "fraction_fluid"}};

@@ -354,6 +354,32 @@ TEST(Table, PointsFileRoundTripAndSignChecks) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Table, PointsOutOfPressureBalanceAreReportedNotDropped) {
+  const auto dir = std::filesystem::temp_directory_path() / "densus_test_balance";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "points.tsv").string();
+  const da::FlowPoints p = make_points(collapsing_law(truth), 14);
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    rows.push_back({da::format_number(p.I_over_J[k]), da::format_number(p.I[k]),
+                    da::format_number(p.J[k]), da::format_number(p.phi[k]),
+                    da::format_number(p.phi_err[k]), da::format_number(p.mu[k]),
+                    da::format_number(p.mu_err[k]), "1.05", "1"});
+  rows[2][7] = "1.2";   // band 20 % above the wall's load: file line 2 + 3 = 5
+  rows[6][7] = "0.85";  // 15 % below: line 9
+  da::write_table(path, {"synthetic"},
+                  {"I_over_J", "I", "J", "phi", "phi_err", "mu", "mu_err", "pressure",
+                   "wall_pressure"},
+                  rows);
+  const da::FlowPoints q = da::read_flow_points(path);
+  EXPECT_EQ(q.size(), p.size());
+  ASSERT_EQ(q.warnings.size(), 2u);
+  EXPECT_NE(q.warnings[0].find("points.tsv:5: the band's P^p = 1.2"), std::string::npos)
+      << q.warnings[0];
+  EXPECT_NE(q.warnings[1].find("points.tsv:9:"), std::string::npos) << q.warnings[1];
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Table, ConstantsTableHasTheSixNamedRows) {
   const da::FlowPoints p = make_points(collapsing_law(truth), 13);
   const da::MasterCurveFit g = da::fit_master_curves(p);
