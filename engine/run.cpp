@@ -61,6 +61,10 @@ void write_summary(H5Writer& h5, const Summary& summary, const std::string& stat
     h5.attr(g, "n_blocks", static_cast<std::int64_t>(b.n_blocks));
     h5.attr(g, "converged", static_cast<std::int64_t>(b.converged));
     h5.attr(g, "tau_int", b.tau_int);
+    const char* method = b.method == BlockMethod::plateau        ? "plateau"
+                         : b.method == BlockMethod::extrapolated ? "extrapolated"
+                                                                 : "coarsest";
+    h5.attr(g, "error_method", std::string(method));
   }
 }
 

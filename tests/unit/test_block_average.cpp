@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <span>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/observers/block_average.hpp"
@@ -84,14 +88,22 @@ TEST(BlockAverage, Ar1StandardErrorMatchesTheExactValue) {
   }
 }
 
-TEST(BlockAverage, TooShortASeriesIsNotConvergedAndErrsLow) {
+TEST(BlockAverage, TooShortASeriesIsNotConverged) {
+  // Formerly "...AndErrsLow": the error was that of the coarsest 16-block level, below the true
+  // one. It is now extrapolated (and may land on either side of the true error at 5 tau_int),
+  // but never below that level's error, which remains the reported level.
   const double a = 0.99;  // tau_int ~ 100 samples, series of 5 tau_int
   const std::size_t n = 512;
   for (std::uint64_t seed : {21, 22, 23}) {
-    const BlockAverage b = block_average(ar1(a, n, seed));
+    const std::vector<double> x = ar1(a, n, seed);
+    const BlockAverage b = block_average(x);
     EXPECT_FALSE(b.converged) << "seed " << seed;
+    EXPECT_EQ(b.method, BlockMethod::extrapolated);
     EXPECT_EQ(b.n_blocks, 16u);  // the coarsest level with min_blocks blocks
-    EXPECT_LT(b.std_error, exact_std_error(a, n));
+    const std::vector<BlockLevel> levels = blocking_levels(x);
+    EXPECT_EQ(levels[5].n_blocks, 16u);
+    EXPECT_GE(b.std_error, levels[5].std_error);
+    EXPECT_DOUBLE_EQ(b.tau_int, 0.5 * std::pow(b.std_error / levels[0].std_error, 2));
   }
 }
 
@@ -108,6 +120,259 @@ TEST(BlockAverage, DegenerateSeries) {
   EXPECT_FALSE(one.converged);
 
   EXPECT_THROW(block_average(std::vector<double>{}), std::invalid_argument);
+}
+
+TEST(BlockAverage, VeryShortSeriesFallBackToTheCoarsestLevel) {
+  // 10 samples: levels of 10, 5 and 2 blocks, only two with 4..64 blocks, too few to fit.
+  const BlockAverage b = block_average(ar1(0.5, 10, 7));
+  EXPECT_EQ(b.method, BlockMethod::coarsest);
+  EXPECT_FALSE(b.converged);
+  EXPECT_EQ(b.n_blocks, 10u);
+  EXPECT_EQ(block_average(std::vector<double>{3.0}).method, BlockMethod::coarsest);
+  EXPECT_EQ(block_average(std::vector<double>(1000, 0.8)).method, BlockMethod::plateau);
+}
+
+// --- ensembles of short correlated series ------------------------------------------------
+//
+// For each series: SE_est / SE_exact (exact finite-N error), whether |mean - 0| <= 2 SE_est
+// (coverage; ~95 % for a correct Gaussian error), and `converged`; for the new estimate and for
+// the rule of earlier versions (Lee's level if it has >= 16 blocks, else the coarsest level
+// with 16 blocks), recomputed here from blocking_levels().
+
+/// Exact variance of the mean of n samples of the AR(1) above (unit innovations).
+double ar1_exact_variance(double a, std::size_t n) {
+  const double m = static_cast<double>(n);
+  return 1.0 / (1.0 - a * a) / m *
+         ((1.0 + a) / (1.0 - a) - 2.0 * a * (1.0 - std::pow(a, m)) / (m * (1.0 - a) * (1.0 - a)));
+}
+
+/// A fast and a slow AR(1), variance 1 - slow_share and slow_share.
+struct Mixture {
+  double fast = 0.8, slow = 0.995, slow_share = 0.25;
+  double tau_int() const {
+    return (1.0 - slow_share) * (1.0 + fast) / (2.0 * (1.0 - fast)) +
+           slow_share * (1.0 + slow) / (2.0 * (1.0 - slow));
+  }
+  std::vector<double> series(std::size_t n, std::uint64_t seed) const {
+    std::vector<double> x = ar1(fast, n, seed);
+    const std::vector<double> y = ar1(slow, n, seed + 1000003);
+    const double kf = std::sqrt((1.0 - slow_share) * (1.0 - fast * fast));
+    const double ks = std::sqrt(slow_share * (1.0 - slow * slow));
+    for (std::size_t i = 0; i < n; ++i) x[i] = kf * x[i] + ks * y[i];
+    return x;
+  }
+  double exact_std_error(std::size_t n) const {
+    return std::sqrt((1.0 - slow_share) * (1.0 - fast * fast) * ar1_exact_variance(fast, n) +
+                     slow_share * (1.0 - slow * slow) * ar1_exact_variance(slow, n));
+  }
+};
+
+/// The rule of earlier versions, from the levels.
+struct OldRule {
+  double std_error = 0.0;
+  std::size_t n_blocks = 0, block_size = 0;
+  bool converged = false;
+};
+
+OldRule old_rule(std::span<const double> x) {
+  const std::vector<BlockLevel> levels = blocking_levels(x);
+  const double naive = levels.front().std_error;
+  const double n = static_cast<double>(x.size());
+  std::size_t j = 0;
+  while (j < levels.size() &&
+         !(std::pow(static_cast<double>(levels[j].block_size), 3) >
+           2.0 * n * std::pow(levels[j].std_error / naive, 4)))
+    ++j;
+  OldRule r;
+  r.converged = j < levels.size() && levels[j].n_blocks >= 16;
+  if (!r.converged) {
+    j = 0;
+    while (j + 1 < levels.size() && levels[j + 1].n_blocks >= 16) ++j;
+  }
+  r.std_error = levels[j].std_error;
+  r.n_blocks = levels[j].n_blocks;
+  r.block_size = levels[j].block_size;
+  return r;
+}
+
+struct Tally {
+  int runs = 0;
+  double ratio = 0.0, covered = 0.0, converged = 0.0;
+  void add(double se, double exact, double mean, bool conv) {
+    ++runs;
+    ratio += se / exact;
+    covered += std::abs(mean) <= 2.0 * se;
+    converged += conv;
+  }
+  double mean_ratio() const { return runs ? ratio / runs : 0.0; }
+  double coverage() const { return runs ? covered / runs : 0.0; }
+  double converged_fraction() const { return runs ? converged / runs : 0.0; }
+};
+
+struct EnsembleResult {
+  Tally old_rule, new_rule;
+  Tally extrapolated_converged;  // new: converged by extrapolation (not by Lee's level)
+  Tally lee_converged;           // old = new: converged by Lee's level
+  int changed_lee_results = 0;   // series where Lee's level held but the result differs
+};
+
+template <class Generate>
+EnsembleResult ensemble(const Generate& generate, double exact, int runs, std::uint64_t seed0) {
+  EnsembleResult r;
+  for (int k = 0; k < runs; ++k) {
+    const std::vector<double> x = generate(seed0 + static_cast<std::uint64_t>(k));
+    const BlockAverage b = block_average(x);
+    const OldRule o = old_rule(x);
+    r.old_rule.add(o.std_error, exact, b.mean, o.converged);
+    r.new_rule.add(b.std_error, exact, b.mean, b.converged);
+    if (b.converged && b.method == BlockMethod::extrapolated)
+      r.extrapolated_converged.add(b.std_error, exact, b.mean, true);
+    if (o.converged) {
+      r.lee_converged.add(b.std_error, exact, b.mean, true);
+      r.changed_lee_results += !(b.method == BlockMethod::plateau && b.converged &&
+                                 b.std_error == o.std_error && b.n_blocks == o.n_blocks &&
+                                 b.block_size == o.block_size);
+    }
+  }
+  return r;
+}
+
+void print(const char* name, double n_over_tau, const EnsembleResult& r) {
+  std::printf("%-9s N/tau %5.0f | old ratio %.2f cov %.2f conv %.2f | new ratio %.2f cov %.2f"
+              " conv %.2f | extrapolated+converged %3d: ratio %.2f cov %.2f\n",
+              name, n_over_tau, r.old_rule.mean_ratio(), r.old_rule.coverage(),
+              r.old_rule.converged_fraction(), r.new_rule.mean_ratio(), r.new_rule.coverage(),
+              r.new_rule.converged_fraction(), r.extrapolated_converged.runs,
+              r.extrapolated_converged.mean_ratio(), r.extrapolated_converged.coverage());
+}
+
+struct Ar1Case {
+  double a;
+  double n_over_tau;
+  int runs;
+};
+
+/// AR(1) ensembles, computed once and shared by the tests below.
+const std::vector<std::pair<Ar1Case, EnsembleResult>>& ar1_ensembles() {
+  static const std::vector<std::pair<Ar1Case, EnsembleResult>> table = [] {
+    std::vector<std::pair<Ar1Case, EnsembleResult>> t;
+    const Ar1Case cases[] = {{0.98, 20, 400},  {0.98, 30, 400},  {0.98, 50, 600},
+                             {0.98, 100, 400}, {0.98, 200, 400}, {0.98, 1000, 60},
+                             {0.995, 30, 150}, {0.995, 50, 300}, {0.995, 100, 250},
+                             {0.995, 200, 100}};
+    for (const Ar1Case& c : cases) {
+      const double tau = (1.0 + c.a) / (2.0 * (1.0 - c.a));
+      const auto n = static_cast<std::size_t>(c.n_over_tau * tau);
+      const auto generate = [&](std::uint64_t seed) { return ar1(c.a, n, seed); };
+      t.emplace_back(c, ensemble(generate, std::sqrt(ar1_exact_variance(c.a, n)), c.runs,
+                                 static_cast<std::uint64_t>(1000 * c.n_over_tau) + 7));
+      print(c.a == 0.98 ? "a=0.98" : "a=0.995", c.n_over_tau, t.back().second);
+    }
+    return t;
+  }();
+  return table;
+}
+
+std::string label(const Ar1Case& c) {
+  return "a = " + std::to_string(c.a) + ", N/tau " + std::to_string(int(c.n_over_tau));
+}
+
+TEST(BlockAverage, ShortAr1SeriesGetAnUnbiasedError) {
+  // N / tau_int = 50-200: the extrapolated error is unbiased within 10 % and covers >= 90 %
+  // (pooled; >= 88 % in each ensemble of 250-600 series, allowing for their sampling noise of
+  // ~1.5 %), where the old rule read 10-20 % low at 50-100.
+  Tally pooled;
+  for (const auto& [c, r] : ar1_ensembles()) {
+    if (c.n_over_tau < 50 || c.n_over_tau > 200) continue;
+    EXPECT_NEAR(r.new_rule.mean_ratio(), 1.0, 0.1) << label(c);
+    EXPECT_GE(r.new_rule.coverage(), 0.88) << label(c);
+    pooled.runs += r.new_rule.runs;
+    pooled.covered += r.new_rule.covered;
+    if (c.n_over_tau <= 100) {
+      EXPECT_LT(r.old_rule.mean_ratio(), 0.92) << label(c);
+    }
+  }
+  EXPECT_GE(pooled.coverage(), 0.9);
+}
+
+TEST(BlockAverage, ConvergedShortSeriesAreWellEstimated) {
+  // Series flagged converged by extrapolation, N / tau_int = 100-200: unbiased within 10 %
+  // (up to 15 % above at 200, where the series that Lee's rule did not take are those whose
+  // error happens to read high) and >= 90 % coverage (pooled; >= 85 % per ensemble of
+  // 50-350). At 50 the flag prefers series whose error reads low, as Lee's own flag does near
+  // its limit (at 200 its converged series read ~0.8 with ~88 % coverage): required there
+  // ratio >= 0.75 and coverage >= 0.8.
+  Tally pooled;
+  for (const auto& [c, r] : ar1_ensembles()) {
+    if (c.n_over_tau < 50 || c.n_over_tau > 200) continue;
+    const Tally& t = r.extrapolated_converged;
+    ASSERT_GE(t.runs, 20) << label(c);
+    if (c.n_over_tau >= 100) {
+      EXPECT_GE(t.mean_ratio(), 0.9) << label(c);
+      EXPECT_LE(t.mean_ratio(), 1.15) << label(c);
+      EXPECT_GE(t.coverage(), 0.85) << label(c);
+      pooled.runs += t.runs;
+      pooled.covered += t.covered;
+    } else {
+      EXPECT_GE(t.mean_ratio(), 0.75) << label(c);
+      EXPECT_GE(t.coverage(), 0.8) << label(c);
+    }
+  }
+  EXPECT_GE(pooled.coverage(), 0.9);
+}
+
+TEST(BlockAverage, ConvergenceNeedsFiftyCorrelationTimes) {
+  for (const auto& [c, r] : ar1_ensembles()) {
+    const double f = r.new_rule.converged_fraction();
+    if (c.n_over_tau <= 20) {
+      EXPECT_LE(f, 0.15) << label(c);
+    } else if (c.n_over_tau <= 30) {
+      EXPECT_LE(f, 0.3) << label(c);  // not in most runs
+    } else if (c.n_over_tau <= 50) {
+      EXPECT_GE(f, 0.35) << label(c);
+    } else if (c.n_over_tau < 1000) {
+      EXPECT_GE(f, 0.7) << label(c);
+    } else {
+      EXPECT_EQ(f, 1.0) << label(c);
+    }
+    EXPECT_GE(f, r.old_rule.converged_fraction()) << label(c);
+  }
+}
+
+TEST(BlockAverage, LeesLevelIsKeptWheneverItHasSixteenBlocks) {
+  for (const auto& [c, r] : ar1_ensembles()) {
+    EXPECT_EQ(r.changed_lee_results, 0) << label(c);
+    if (c.n_over_tau >= 1000) {
+      EXPECT_EQ(r.lee_converged.runs, r.new_rule.runs);  // all series long enough for Lee
+    }
+  }
+}
+
+TEST(BlockAverage, SlowModeMixture) {
+  // 75 % of the variance in a fast AR(1) (tau 4.5), 25 % in a slow one (tau 200), which holds
+  // 94 % of the error: tau_int = 53, and N / tau_slow = N / tau_int / 3.7. With N / tau_slow
+  // below ~10 the slow mode can hide in the noise of the coarse levels, and both Lee's rule and
+  // the extrapolation may then call a series converged with too small an error (measured: see
+  // the header). Here: the new error covers better than the old one at every length, and once
+  // the slow mode is sampled ~50 times (N / tau_int = 200) the extrapolated converged series
+  // are well estimated.
+  const Mixture mix;
+  for (const double n_over_tau : {50.0, 100.0, 200.0}) {
+    const auto n = static_cast<std::size_t>(n_over_tau * mix.tau_int());
+    const auto generate = [&](std::uint64_t seed) { return mix.series(n, seed); };
+    const EnsembleResult r = ensemble(generate, mix.exact_std_error(n), 300,
+                                      static_cast<std::uint64_t>(77 * n_over_tau));
+    print("mixture", n_over_tau, r);
+    EXPECT_EQ(r.changed_lee_results, 0);
+    EXPECT_GE(r.new_rule.coverage(), r.old_rule.coverage()) << n_over_tau;
+    EXPECT_GE(r.new_rule.coverage(), 0.8) << n_over_tau;
+    EXPECT_GT(r.new_rule.mean_ratio(), r.old_rule.mean_ratio()) << n_over_tau;
+    if (n_over_tau >= 200) {
+      ASSERT_GE(r.extrapolated_converged.runs, 20);
+      EXPECT_NEAR(r.extrapolated_converged.mean_ratio(), 1.0, 0.15);
+      EXPECT_GE(r.extrapolated_converged.coverage(), 0.9);
+    }
+  }
 }
 
 // --- steady-state detection ---------------------------------------------------------------
