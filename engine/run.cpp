@@ -61,10 +61,9 @@ void write_summary(H5Writer& h5, const Summary& summary, const std::string& stat
     h5.attr(g, "n_blocks", static_cast<std::int64_t>(b.n_blocks));
     h5.attr(g, "converged", static_cast<std::int64_t>(b.converged));
     h5.attr(g, "tau_int", b.tau_int);
-    const char* method = b.method == BlockMethod::plateau        ? "plateau"
-                         : b.method == BlockMethod::extrapolated ? "extrapolated"
-                                                                 : "coarsest";
-    h5.attr(g, "error_method", std::string(method));
+    // How stderr was obtained (BlockMethod): 0 Lee's plateau, 1 extrapolated blocking curve,
+    // 2 coarsest level (too short to fit). A number, as every summary attribute.
+    h5.attr(g, "error_method", static_cast<std::int64_t>(b.method));
   }
 }
 

@@ -24,9 +24,9 @@ struct BlockLevel {
 
 /// How block_average() obtained its standard error.
 enum class BlockMethod {
-  plateau,       ///< Lee's level, with >= min_blocks blocks
-  extrapolated,  ///< fit of the blocking curve, extrapolated to infinite block size
-  coarsest,      ///< too few levels to fit: the coarsest level with >= min_blocks blocks
+  plateau = 0,       ///< Lee's level, with >= min_blocks blocks
+  extrapolated = 1,  ///< fit of the blocking curve, extrapolated to infinite block size
+  coarsest = 2,      ///< too few levels to fit: the coarsest level with >= min_blocks blocks
 };
 
 /// The steady-state average of a series.
