@@ -32,17 +32,41 @@ FlowPoints read_flow_points(const std::string& path) {
   require_positive(p.phi_err, "phi_err");
   require_positive(p.mu_err, "mu_err");
   if (p.size() == 0) throw TableError(path + ": the points table has no data rows");
+  p.source = path;
+  for (std::size_t r = 0; r < p.size(); ++r) p.line.push_back(table.line_of_row(r));
   if (table.has_column("pressure") && table.has_column("wall_pressure")) {
-    const std::vector<double> band = table.numeric_column("pressure");
-    const std::vector<double> wall = table.numeric_column("wall_pressure");
-    for (std::size_t r = 0; r < band.size(); ++r)
-      if (!(std::abs(band[r] / wall[r] - 1.0) <= kPressureImbalance))
-        p.warnings.push_back(path + ":" + std::to_string(table.line_of_row(r)) +
-                             ": the band's P^p = " + format_number(band[r]) +
-                             " differs from the wall's load " + format_number(wall[r]) +
-                             " by more than 10 %: not yet steady (kept in the fits)");
+    p.pressure = table.numeric_column("pressure");
+    p.wall_pressure = table.numeric_column("wall_pressure");
   }
   return p;
+}
+
+std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, bool keep) {
+  std::vector<std::string> messages;
+  if (p.pressure.size() != p.size() || p.wall_pressure.size() != p.size()) return messages;
+  std::vector<bool> drop(p.size(), false);
+  for (std::size_t r = 0; r < p.size(); ++r) {
+    const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
+    if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
+    drop[r] = !keep;
+    messages.push_back(p.source + ":" + std::to_string(p.line[r]) + ": the band's P^p = " +
+                       format_number(p.pressure[r]) + " differs from the wall's load " +
+                       format_number(p.wall_pressure[r]) + " by " +
+                       format_number(std::round(1000.0 * imbalance) / 10.0) +
+                       " %: not a steady flow; " + (keep ? "kept" : "left out of the fits"));
+  }
+  auto filter = [&](auto& v) {
+    if (v.size() != drop.size()) return;
+    std::size_t k = 0;
+    for (std::size_t r = 0; r < drop.size(); ++r)
+      if (!drop[r]) v[k++] = v[r];
+    v.resize(k);
+  };
+  for (auto* v : {&p.I_over_J, &p.I, &p.J, &p.phi, &p.phi_err, &p.mu, &p.mu_err, &p.pressure,
+                  &p.wall_pressure})
+    filter(*v);
+  filter(p.line);
+  return messages;
 }
 
 void check_flow_points(const FlowPoints& p, const std::string& source) {

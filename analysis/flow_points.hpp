@@ -17,17 +17,23 @@ struct FlowPoints {
   std::vector<double> J;             ///< viscous number
   std::vector<double> phi, phi_err;  ///< volume fraction and its standard error
   std::vector<double> mu, mu_err;    ///< friction coefficient tau/P and its standard error
-  /// Rows whose band pressure differs from the wall's load by more than kPressureImbalance
-  /// (when the table has `pressure` and `wall_pressure`): in a steady state momentum balance
-  /// makes them equal, so such a point is still relaxing (e.g. the viscous regime's Darcy
-  /// transient). Reported as "file:line: message", not dropped.
-  std::vector<std::string> warnings;
+  /// Optional (empty when the table lacks them): the band's pressure P^p and the wall's load,
+  /// and each row's line in the file, for unbalanced_points().
+  std::vector<double> pressure, wall_pressure;
+  std::vector<std::size_t> line;
+  std::string source;  ///< the file the rows came from
 
   std::size_t size() const { return I.size(); }
 };
 
-/// |P_band / P_wall - 1| beyond which a point is reported as not yet steady.
-inline constexpr double kPressureImbalance = 0.1;
+/// Points out of pressure balance. In a steady state momentum balance makes the band's P^p equal
+/// to the wall's load; a point whose |P_band / P_wall - 1| exceeds max_imbalance is still
+/// relaxing (e.g. the viscous regime's Darcy transient: the drag of a dilating or compacting
+/// packing carries part of the load), so its (phi, mu, J) are not those of a steady flow.
+/// Returns one "file:line: ..." message per such row, and removes the rows unless keep. No-op
+/// when the table has no pressure columns.
+std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
+inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
 
 /// Reads and checks the points table; errors name the file, line and column.
 FlowPoints read_flow_points(const std::string& path);

@@ -52,12 +52,17 @@ const char* const usage =
     "  --divergence-phi-c fixed|free    phi_c of the f_tau, f_p power laws (default fixed)\n"
     "  --covariance-scaling above_one|always|never   (default above_one, see nlls.hpp)\n"
     "  --max-spread X, --max-chi2-red X, --max-ratio X, --bin-width X   collapse criterion\n"
-    "  --require-collapse       exit with status 3 if the collapse test fails\n";
+    "  --require-collapse       exit with status 3 if the collapse test fails\n"
+    "  --max-imbalance X        leave out points whose band pressure is off the wall's load\n"
+    "                           by more than X (relative; default 0.1; flow_points.hpp)\n"
+    "  --keep-unbalanced        keep those points in the fits (still reported)\n";
 
 struct Options {
   std::string points, out, dissipation;
   std::vector<std::string> fractions;
   bool dissipation_alpha_free = false, divergence_phi_c_free = false, require_collapse = false;
+  double max_imbalance = da::kPressureImbalance;
+  bool keep_unbalanced = false;
   da::NllsOptions nlls;
   da::CollapseCriterion criterion;
 };
@@ -88,6 +93,10 @@ Options parse_options(int argc, char** argv) {
       o.require_collapse = true;
       continue;
     }
+    if (flag == "--keep-unbalanced") {
+      o.keep_unbalanced = true;
+      continue;
+    }
     if (i + 1 >= args.size()) throw UsageError(flag + " needs a value (or is unknown)");
     const std::string& v = args[++i];
     if (flag == "--points")
@@ -102,6 +111,8 @@ Options parse_options(int argc, char** argv) {
       o.dissipation_alpha_free = fixed_or_free(flag, v);
     else if (flag == "--divergence-phi-c")
       o.divergence_phi_c_free = fixed_or_free(flag, v);
+    else if (flag == "--max-imbalance")
+      o.max_imbalance = number_arg(flag, v);
     else if (flag == "--max-spread")
       o.criterion.max_spread_chi2_red = number_arg(flag, v);
     else if (flag == "--max-chi2-red")
@@ -189,14 +200,15 @@ const char* const output_tables[] = {
 
 int run(const Options& o) {
   for (const char* name : output_tables) std::filesystem::remove(o.out + "/" + name);
-  const std::vector<std::string> notes = {std::string("densus_fit ") + version + " from " +
-                                          o.points};
-  const da::FlowPoints points = da::read_flow_points(o.points);
+  std::vector<std::string> notes = {std::string("densus_fit ") + version + " from " + o.points};
+  da::FlowPoints points = da::read_flow_points(o.points);
+  for (const std::string& m : da::unbalanced_points(points, o.max_imbalance, o.keep_unbalanced)) {
+    std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
+    notes.push_back(m);
+  }
   const std::size_t n_families = da::group_families(points.I_over_J).size();
   std::printf("densus_fit: %zu points in %zu I/J families from %s\n", points.size(), n_families,
               o.points.c_str());
-  for (const std::string& w : points.warnings)
-    std::fprintf(stderr, "densus_fit: warning: %s\n", w.c_str());
 
   const da::MasterCurveFit global = da::fit_master_curves(points, da::Scaling::K, o.nlls);
   const da::RheologyConstants& c = global.constants;

@@ -354,7 +354,7 @@ TEST(Table, PointsFileRoundTripAndSignChecks) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Table, PointsOutOfPressureBalanceAreReportedNotDropped) {
+TEST(Table, PointsOutOfPressureBalanceAreLeftOutWithTheirLine) {
   const auto dir = std::filesystem::temp_directory_path() / "densus_test_balance";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "points.tsv").string();
@@ -371,12 +371,27 @@ TEST(Table, PointsOutOfPressureBalanceAreReportedNotDropped) {
                   {"I_over_J", "I", "J", "phi", "phi_err", "mu", "mu_err", "pressure",
                    "wall_pressure"},
                   rows);
-  const da::FlowPoints q = da::read_flow_points(path);
-  EXPECT_EQ(q.size(), p.size());
-  ASSERT_EQ(q.warnings.size(), 2u);
-  EXPECT_NE(q.warnings[0].find("points.tsv:5: the band's P^p = 1.2"), std::string::npos)
-      << q.warnings[0];
-  EXPECT_NE(q.warnings[1].find("points.tsv:9:"), std::string::npos) << q.warnings[1];
+  da::FlowPoints kept = da::read_flow_points(path);
+  const auto reported = da::unbalanced_points(kept, da::kPressureImbalance, true);
+  EXPECT_EQ(kept.size(), p.size());
+  ASSERT_EQ(reported.size(), 2u);
+  EXPECT_NE(reported[0].find("points.tsv:5: the band's P^p = 1.2"), std::string::npos)
+      << reported[0];
+  EXPECT_NE(reported[1].find("points.tsv:9:"), std::string::npos) << reported[1];
+
+  da::FlowPoints q = da::read_flow_points(path);
+  EXPECT_EQ(da::unbalanced_points(q, da::kPressureImbalance, false).size(), 2u);
+  ASSERT_EQ(q.size(), p.size() - 2);
+  EXPECT_EQ(q.phi[2], p.phi[3]);  // the rows after a dropped one move up, in order
+  EXPECT_EQ(q.mu_err[5], p.mu_err[7]);
+  EXPECT_EQ(q.line[5], 2u + 8u);
+  EXPECT_NO_THROW(da::check_flow_points(q, "filtered"));
+  // A looser bound keeps the 15 % point; a table without the columns has nothing to report.
+  da::FlowPoints r = da::read_flow_points(path);
+  EXPECT_EQ(da::unbalanced_points(r, 0.16, false).size(), 1u);
+  da::FlowPoints none = p;
+  EXPECT_TRUE(da::unbalanced_points(none, 0.1, false).empty());
+  EXPECT_EQ(none.size(), p.size());
   std::filesystem::remove_all(dir);
 }
 
