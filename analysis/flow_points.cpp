@@ -49,7 +49,9 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
     const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
     if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
     drop[r] = !keep;
-    messages.push_back(p.source + ":" + std::to_string(p.line[r]) + ": the band's P^p = " +
+    const std::string where =
+        r < p.line.size() ? std::to_string(p.line[r]) : "row " + std::to_string(r);
+    messages.push_back(p.source + ":" + where + ": the band's P^p = " +
                        format_number(p.pressure[r]) + " differs from the wall's load " +
                        format_number(p.wall_pressure[r]) + " by " +
                        format_number(std::round(1000.0 * imbalance) / 10.0) +
