@@ -22,12 +22,13 @@ for campaign in fig2_fig3 fig2_inset fig1; do
     --results "$out" || failed="$failed $campaign"
 done
 
-# One row per finished run; for a phi-target search, its last iterate (the manifest's order).
+# One row per finished run (each replicate seed its own); for a phi-target search, its last
+# iterate (the manifest's order).
 results_of() {  # campaign -> result paths, one per point
   local manifest=$out/$1/$tier/manifest.tsv
   [ -s "$manifest" ] || { echo "reproduce: no manifest $manifest" >&2; exit 1; }
   awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
-              $col["status"] ~ /^(done|skipped|complete|reused)/ { last[$col["point"]] = $col["path"] }
+              $col["status"] ~ /^(done|skipped|complete|reused)/ { last[$col["point"] "\t" $col["seed"]] = $col["path"] }
               END { for (p in last) print last[p] }' "$manifest" | sort
 }
 
