@@ -1,7 +1,9 @@
 #include "campaigns/runner/chain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "campaigns/runner/identity.hpp"
@@ -30,6 +32,10 @@ Run Chain::make_run(double inertial_number) {
   r.campaign = point_.file;
   r.params.inertial_number = inertial_number;
   std::set<std::string> keys = point_.explicit_keys;
+  if (predecessor_ && !predecessor_->runs().empty()) {
+    r.params.start_from = state_path(predecessor_->runs().back().params);
+    keys.insert("start_from");
+  }
   if (search_) {
     r.iteration = static_cast<int>(runs_.size()) + 1;
     if (!runs_.empty() && std::filesystem::exists(state_path(runs_.back().params))) {
@@ -53,6 +59,15 @@ bool Chain::record_phi(Run& run) {
 }
 
 Run* Chain::next() {
+  if (waiting()) return nullptr;
+  if (predecessor_ && predecessor_->failed() && !over_) {
+    runs_.push_back(make_run(point_.params.inertial_number));
+    runs_.back().status = "failed";
+    runs_.back().note = "not started: the point it continues from (" +
+                        predecessor_->point().label + ") failed";
+    over_ = failed_ = true;
+    return nullptr;
+  }
   while (!busy_ && !over_) {
     std::optional<double> I;
     if (search_)
@@ -105,6 +120,25 @@ void Chain::finished(Run& run, int exit_status) {
   if (!record_phi(run)) {
     run.note = "result has no /summary/phi (the central-band phi) to search on";
     over_ = failed_ = true;
+  }
+}
+
+void link_continuations(std::vector<Chain>& chains) {
+  // One sequence: same file, [[grids]] entry (its header line) and run identity but for I.
+  std::map<std::string, std::vector<Chain*>> sequences;
+  for (Chain& c : chains) {
+    const Point& p = c.point();
+    if (!p.continues_from_higher_I) continue;
+    RunParams q = p.params;
+    q.inertial_number = RunParams{}.inertial_number;
+    sequences[p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys)]
+        .push_back(&c);
+  }
+  for (auto& [key, seq] : sequences) {
+    std::sort(seq.begin(), seq.end(), [](const Chain* a, const Chain* b) {
+      return a->point().params.inertial_number > b->point().params.inertial_number;
+    });
+    for (std::size_t i = 1; i < seq.size(); ++i) seq[i]->set_predecessor(seq[i - 1]);
   }
 }
 

@@ -2,7 +2,8 @@
 // A campaign point as a sequence of engine runs: one run for a fixed point; for a phi_target
 // point, one run per search iterate, each continuing from the previous run's final state
 // (start_from). A run whose result is already there and matches is skipped, so a search
-// interrupted or killed at any point resumes where it was.
+// interrupted or killed at any point resumes where it was. A point with continuation =
+// "higher_I" waits for its predecessor (link_continuations) and starts from its final state.
 #include <deque>
 #include <optional>
 #include <string>
@@ -38,6 +39,10 @@ class Chain {
   void finished(Run& run, int exit_status);
 
   bool over() const { return over_; }
+  /// Not over, but its predecessor is not over yet either.
+  bool waiting() const { return !over_ && predecessor_ && !predecessor_->over(); }
+  const Chain* predecessor() const { return predecessor_; }
+  void set_predecessor(const Chain* c) { predecessor_ = c; }
   bool failed() const { return failed_; }
   const Point& point() const { return point_; }
   const std::string& campaign() const { return campaign_; }
@@ -55,7 +60,13 @@ class Chain {
   std::string campaign_, dir_;
   std::deque<Run> runs_;
   std::optional<PhiSearch> search_;
+  const Chain* predecessor_ = nullptr;  ///< continuation: the point whose final state we start from
   bool busy_ = false, over_ = false, failed_ = false;
 };
+
+/// Links every point with continuation = "higher_I" to the point of the same file, [[grids]]
+/// entry, seed and settings (inertial_number aside) at the next higher I. The first point of
+/// such a sequence starts fresh. `chains` must not be resized afterwards.
+void link_continuations(std::vector<Chain>& chains);
 
 }  // namespace densus::campaign

@@ -108,6 +108,16 @@ int dry_run(std::vector<Chain>& chains) {
     Run* r = c.next();
     for (const Run& done : c.runs())
       if (done.status == "skipped") std::printf("reuse  %s\n", describe(done, c).c_str());
+    if (!r && c.waiting()) {  // a continuation: starts once the point before it is done
+      ++to_run;
+      const double cost = estimated_particle_steps(c.point().params);
+      total += cost;
+      std::printf("later  %s  %s  ~%s (continues from I=%g)\n", c.campaign().c_str(),
+                  c.point().label.c_str(),
+                  Progress::duration(cost * ns_per_particle_step * 1e-9).c_str(),
+                  c.predecessor()->point().params.inertial_number);
+      continue;
+    }
     if (!r) continue;
     ++to_run;
     total += r->cost;
@@ -184,6 +194,7 @@ std::vector<Chain> load(const Options& o) {
     const std::string name = fs::path(p.file).stem().string();
     chains.emplace_back(std::move(p), name, (fs::path(o.results) / name / o.tier).string());
   }
+  link_continuations(chains);
   if (access(o.engine.c_str(), X_OK) != 0)
     throw InputError("no densus_run at " + o.engine + " (build it, or pass --engine)");
   return chains;

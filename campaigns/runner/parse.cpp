@@ -103,7 +103,11 @@ class Reader {
                         "is chosen by the runner (results/<campaign>/<tier>/<id>.h5)");
     if (info.point_only && !in_point)
       return errors.add(file_, line, key,
-                        "is a control number: give it in [[points]] or [[grids]]");
+                        std::string(key == "I_over_J" || key == "inertial_number" || key == "K" ||
+                                            key == "phi_target"
+                                        ? "is a control number"
+                                        : "is a setting of a point") +
+                            ": give it in [[points]] or [[grids]]");
     if (info.type == KeyType::text_list) return read_tiers(key, line, v, e);
     if (const toml::array* a = v.as_array()) {
       if (scope != Scope::grid)

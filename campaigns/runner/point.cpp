@@ -115,6 +115,16 @@ class Resolver {
       if (!(pt.phi_target > 0.0 && pt.phi_target < 1.0))
         return bad("phi_target", "must lie in (0, 1)");
     }
+    if (auto c = s.find("continuation"); c != s.end()) {
+      if (c->second.text != "higher_I" && c->second.text != "fresh")
+        return bad("continuation",
+                   "must be \"higher_I\" or \"fresh\", not \"" + c->second.text + "\"");
+      pt.continues_from_higher_I = c->second.text == "higher_I";
+      if (pt.continues_from_higher_I && has_phi)
+        return bad("continuation", "a phi_target search already continues its own iterates");
+      if (pt.continues_from_higher_I && spec.label.rfind("[[grids]]", 0) != 0)
+        return bad("continuation", "only a [[grids]] entry has points to continue from");
+    }
     pt.phi_tolerance = number(s, "phi_tolerance", pt.phi_tolerance);
     const double max_search = number(s, "phi_max_runs", pt.phi_max_runs);
     const double replicates_given = number(s, "replicates", 1);

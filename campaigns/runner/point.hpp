@@ -25,6 +25,9 @@ struct Point {
   double phi_tolerance = 0.005;
   int phi_max_runs = 6;
   int replicate = 0;                    ///< 0, 1, ...: seed = the point's seed + replicate
+  /// continuation = "higher_I": starts from the final state of the point of the same
+  /// [[grids]] entry, seed and settings at the next higher I (link_continuations).
+  bool continues_from_higher_I = false;
   RunParams params;                     ///< inertial_number = the run's I (the start, for searches)
   std::set<std::string> explicit_keys;  ///< engine keys the campaign sets (they make the identity)
 };

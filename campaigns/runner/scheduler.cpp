@@ -151,7 +151,15 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       progress.event("search " + c.campaign() + " " + c.point().label + ": " + c.outcome());
     if (r) ready.push_back(r), owner.push_back(&c), cost_known += r->cost;
   };
-  for (Chain& c : chains) collect(c);
+  // Every chain that can start; again while one ends, for a continuation may wait on it.
+  auto collect_all = [&] {
+    for (bool again = true; again;) {
+      again = false;
+      for (Chain& c : chains)
+        if (!c.over()) collect(c), again = again || c.over();
+    }
+  };
+  collect_all();
   changed();
 
   std::vector<Child> running;
@@ -199,7 +207,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       progress.event(event_line(*ch.run, *ch.chain, seconds));
       Chain* c = ch.chain;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-      if (signals_seen == 0) collect(*c);
+      if (signals_seen == 0) collect(*c), collect_all();
       changed();
     }
     CampaignStatus status = count(chains);

@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "campaigns/runner/chain.hpp"
 #include "campaigns/runner/manifest.hpp"
@@ -166,6 +168,57 @@ TEST_F(Runner, AFailedPointDoesNotStopTheOthers) {
   const std::string manifest = read(root / "results" / "f" / "tiny" / "manifest.tsv");
   EXPECT_EQ(count(manifest, "\tfailed\t"), 1) << manifest;
   EXPECT_EQ(count(manifest, "\tdone\t"), 1) << manifest;
+}
+
+// continuation = "higher_I": the points of a grid run in order of decreasing I, each from the
+// final state of the one before; a rerun skips them all; a failed point fails those after it.
+TEST_F(Runner, AContinuationRunsDownInIFromEachFinalState) {
+  write(root / "s.toml", tiny_head +
+                             "[[grids]]\nI_over_J = [0]\ninertial_number = [0.1, 0.3, 0.2]\n"
+                             "continuation = \"higher_I\"\n");
+  const Result first = run_campaign(args("s.toml"));
+  ASSERT_EQ(first.status, 0) << first.output;
+  const std::size_t at3 = first.output.find("inertial_number=0.3) (no result"),
+                    at2 = first.output.find("inertial_number=0.2) (no result"),
+                    at1 = first.output.find("inertial_number=0.1) (no result");
+  ASSERT_TRUE(at3 != std::string::npos && at2 != std::string::npos && at1 != std::string::npos)
+      << first.output;
+  EXPECT_TRUE(at3 < at2 && at2 < at1) << first.output;
+  const fs::path dir = root / "results" / "s" / "tiny";
+  std::map<double, std::string> path_of;  // I -> result
+  std::istringstream manifest(read(dir / "manifest.tsv"));
+  std::string line;
+  std::getline(manifest, line);
+  while (std::getline(manifest, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string c; std::getline(row, c, '\t');) cells.push_back(c);
+    ASSERT_GE(cells.size(), 12u) << line;
+    path_of[std::stod(cells[4])] = cells[11];
+  }
+  ASSERT_EQ(path_of.size(), 3u);
+  auto started_from = [](const std::string& result) {
+    return H5Reader(result).attr_string("/", "started_from");
+  };
+  auto state_of = [](const std::string& result) {
+    return result.substr(0, result.size() - 3) + ".state.h5";
+  };
+  EXPECT_EQ(started_from(path_of[0.3]), "fresh");
+  EXPECT_EQ(started_from(path_of[0.2]), state_of(path_of[0.3]));
+  EXPECT_EQ(started_from(path_of[0.1]), state_of(path_of[0.2]));
+
+  const Result second = run_campaign(args("s.toml"));
+  ASSERT_EQ(second.status, 0) << second.output;
+  EXPECT_EQ(count(second.output, "start "), 0) << second.output;
+
+  write(root / "f.toml", tiny_head + "[[grids]]\nI_over_J = [0]\ninertial_number = [0.1, 0.2]\n"
+                                     "continuation = \"higher_I\"\n"
+                                     "start_from = \"/nonexistent.state.h5\"\n");
+  const Result failed = run_campaign(args("f.toml"));
+  EXPECT_EQ(failed.status, 1) << failed.output;
+  const std::string m = read(root / "results" / "f" / "tiny" / "manifest.tsv");
+  EXPECT_EQ(count(m, "\tfailed\t"), 2) << m;
+  EXPECT_NE(m.find("not started: the point it continues from"), std::string::npos) << m;
 }
 
 TEST_F(Runner, InterruptStopsCleanlyAndTheRunResumesFromItsCheckpoint) {

@@ -168,6 +168,29 @@ TEST(BadInput, ControlNumbers) {
             std::string::npos);
 }
 
+TEST(BadInput, Continuation) {
+  EXPECT_NE(error_of(head + "[[grids]]\nI_over_J = [1]\ninertial_number = [0.1, 0.2]\n"
+                            "continuation = \"lower_I\"\n")
+                .find("test.toml:9: 'continuation': must be \"higher_I\" or \"fresh\""),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "[[points]]\nI_over_J = 1\ninertial_number = 0.1\n"
+                            "continuation = \"higher_I\"\n")
+                .find("'continuation': only a [[grids]] entry"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "[[grids]]\nI_over_J = [1]\nphi_target = [0.7, 0.75]\n"
+                            "continuation = \"higher_I\"\n")
+                .find("'continuation': a phi_target search already continues"),
+            std::string::npos);
+  EXPECT_NE(error_of("[defaults]\ncontinuation = \"higher_I\"\n[tiers.quick]\n[[grids]]\n"
+                     "I_over_J = [1]\ninertial_number = [0.1]\n")
+                .find("test.toml:2: 'continuation': is a setting of a point"),
+            std::string::npos);
+  const auto pts = resolve(head + "[[grids]]\nI_over_J = [1]\ninertial_number = [0.1, 0.2]\n"
+                                  "continuation = \"higher_I\"\n");
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_TRUE(pts[0].continues_from_higher_I && pts[1].continues_from_higher_I);
+}
+
 TEST(BadInput, DuplicatePoints) {
   const std::string e = error_of(head +
                                  "[[points]]\nI_over_J = 1\ninertial_number = 0.1\n"
