@@ -139,7 +139,8 @@ TEST(Determinism, SameSeedAndBuildGiveBitIdenticalResults) {
 // against 0.7775 +- 0.0009 and 0.7762 +- 0.0017), because phi's block average is far from
 // converged there (tau_int 30-60 samples for 22-30 blocks; summary/phi/converged = 0): the
 // error bar is too small, not the seeds incompatible. At strain 10 the pairs agree within
-// ~2 error bars (phi's estimate is still flagged unconverged; mu's is converged).
+// ~2 error bars (phi's errors are extrapolated from the blocking curve, error_method 1:
+// 0.0015, 0.0026, 0.0047 for seeds 1-3, only seed 1's flagged converged; mu's is converged).
 TEST(Determinism, DifferentSeedsGiveCompatibleSummaries) {
   const fs::path dir = work_dir();
   const std::vector<int> seeds = {1, 2, 3};
