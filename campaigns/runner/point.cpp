@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -135,6 +137,8 @@ class Resolver {
     if (replicates_given > max_count) return bad("replicates", "must be <= 1000");
     pt.phi_max_runs = static_cast<int>(max_search);  // in range: the casts are exact
     const int replicates = static_cast<int>(replicates_given);
+    if (pt.params.seed > std::numeric_limits<std::int64_t>::max() - (replicates - 1))
+      return bad("replicates", "seed + replicates - 1 exceeds the largest seed (2^63 - 1)");
 
     pt.params.output = "check.h5";  // chosen per run later; validate() wants one
     try {

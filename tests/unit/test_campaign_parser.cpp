@@ -67,6 +67,13 @@ TEST(CampaignFormat, ReplicatesTakeSuccessiveSeeds) {
   ASSERT_EQ(points.size(), 3u);
   EXPECT_EQ(points[0].params.seed, 7);
   EXPECT_EQ(points[2].params.seed, 9);
+  // The last seed must exist: 2^63 - 1 takes one replicate, not two.
+  const std::string top = "seed = 9223372036854775807\n";
+  EXPECT_EQ(resolve(head + "[[points]]\nI_over_J = 0\ninertial_number = 0.1\n" + top).size(), 1u);
+  EXPECT_NE(error_of(head + "[[points]]\nI_over_J = 0\ninertial_number = 0.1\n" + top +
+                     "replicates = 2\n")
+                .find("'replicates': seed + replicates - 1 exceeds"),
+            std::string::npos);
 }
 
 TEST(ControlNumbers, KGivesTheInertialNumber) {
