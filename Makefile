@@ -28,7 +28,7 @@ figures: build
 campaign: build
 	@$(BUILD)/bin/densus_campaign $(FILE) --tier $(TIER) --jobs $(JOBS)
 
-# The speed-and-error study (campaigns/speed_error.toml): make speed-error [SPEED_TIER=paper]
+# The speed-and-error study (campaigns/speed_error.toml): make speed-error [SPEED_TIER=study]  (quick: CI; study: 4 points, ~35 core-min)
 SPEED_TIER ?= quick
 speed-error: build
 	@sh scripts/speed_error.sh $(SPEED_TIER) $(JOBS)

@@ -72,7 +72,7 @@ mkdir -p "$OUTDIR"
 NUM_POINTS="I_over_J+,phi,phi_err,mu,mu_err"
 FRACTIONS="frac_contacts,frac_contacts_err,frac_drag,frac_drag_err,frac_lubrication"
 FRACTIONS="$FRACTIONS,frac_lubrication_err,frac_fluid,frac_fluid_err"
-SPEED="knob,value,wall_seconds+,particle_steps,mu_err_sys,mu_err_stat,phi_err_sys,phi_err_stat"
+SPEED="point,knob,value,wall_seconds+,particle_steps,mu_err_sys,mu_err_stat,phi_err_sys,phi_err_stat,mu_verdict,phi_verdict"
 inputs_of() {
   case "$1" in
     fig1) echo "points_fig1.tsv:I_over_J+,phi,mu,mu_err,$FRACTIONS" \
@@ -92,7 +92,7 @@ inputs_of() {
   esac
 }
 # Text columns: never checked as numbers. Curves may hold a few non-finite rows (beyond phi_c).
-TEXT_COLUMNS=" point status knob value name "
+TEXT_COLUMNS=" point status knob value name mu_verdict phi_verdict "
 CONSTANT_ROWS="alpha phi_c b mu_c mu_F sqrt_K0"
 META_KEYS="tier wall_seconds commit date"
 

@@ -172,10 +172,14 @@ def speed_error(rng, d):
             cost = cost0 * 2.2 ** k * (1 + 0.1 * rng.random())
             stat = 0.01 / math.sqrt(cost / cost0)
             sys_mu = 0.0 if k == n - 1 else err0 * 0.4 ** k + rng.gauss(0, 0.2 * stat)
-            rows.append([knob, v, cost, cost * 4e5, sys_mu, stat, 0.3 * sys_mu, 0.3 * stat])
+            verdict = ("ok" if k == n - 1 or abs(sys_mu) <= 2 * stat else "sys") if k else \
+                "unsteady"
+            for point in ("I/J=1000,I=0.1", "I/J=0.1,I=0.01"):
+                rows.append([point, knob, v, cost, cost * 4e5, sys_mu, stat, 0.3 * sys_mu,
+                             0.3 * stat, verdict, verdict])
     write(os.path.join(d, "speed_error.tsv"),
-          ["knob", "value", "wall_seconds", "particle_steps", "mu_err_sys", "mu_err_stat",
-           "phi_err_sys", "phi_err_stat"], rows)
+          ["point", "knob", "value", "wall_seconds", "particle_steps", "mu_err_sys",
+           "mu_err_stat", "phi_err_sys", "phi_err_stat", "mu_verdict", "phi_verdict"], rows)
 
 
 def fit_tables(rng, d, pts):
