@@ -51,8 +51,13 @@ BlockAverage derived_average(const std::vector<std::span<const double>>& series,
   return out;
 }
 
-bool targets_reached(const Summary& s, const std::map<std::string, double>& targets) {
+bool targets_reached(const Summary& s, const std::map<std::string, double>& targets,
+                     double max_pressure_imbalance) {
   if (!s.steady) return false;
+  auto band = s.values.find("pressure"), wall = s.values.find("cell.normal_stress_top");
+  if (band != s.values.end() && wall != s.values.end() &&
+      !(std::abs(band->second.mean / wall->second.mean - 1.0) <= max_pressure_imbalance))
+    return false;
   for (const auto& [name, target] : targets) {
     if (!(target > 0.0)) return false;
     auto it = s.values.find(name);

@@ -4,7 +4,10 @@
 // Transient: steady_state_start (block_average.hpp) on each of the stop observables (mu and
 // phi); the later of the two starts is cut from every series. Error bars: Flyvbjerg–Petersen
 // blocking with Lee's plateau rule on what remains. Stop rule: both standard errors at or
-// below their targets with converged blocking. A target of 0 never stops the run early.
+// below their targets with converged blocking, and the band in momentum balance: its P^p
+// within max_pressure_imbalance of the wall's load. A packing still dilating or compacting
+// (the viscous Darcy transient) can have small, converged errors about a drifting mean; the
+// balance tells it from a steady flow. A target of 0 never stops the run early.
 #include <functional>
 #include <map>
 #include <span>
@@ -31,7 +34,10 @@ Summary summarise(const std::map<std::string, std::vector<double>>& series,
 BlockAverage derived_average(const std::vector<std::span<const double>>& series,
                              const std::function<double(const std::vector<double>&)>& f);
 
-/// True when every stop observable has a converged error at or below its target (> 0).
-bool targets_reached(const Summary& s, const std::map<std::string, double>& targets);
+/// True when every stop observable has a converged error at or below its target (> 0) and,
+/// if the summary has the band's "pressure" and the wall's "cell.normal_stress_top",
+/// |P_band / P_wall - 1| <= max_pressure_imbalance.
+bool targets_reached(const Summary& s, const std::map<std::string, double>& targets,
+                     double max_pressure_imbalance = 0.1);
 
 }  // namespace densus

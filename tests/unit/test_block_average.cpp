@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/observers/block_average.hpp"
+#include "engine/observers/steady_state.hpp"
 #include "engine/rng.hpp"
 
 namespace densus {
@@ -441,6 +442,40 @@ TEST(SteadyState, NoSteadyStateIsReportedAsNone) {
   // Too short for 10 windows of 2 samples.
   EXPECT_FALSE(steady_state_start(std::vector<double>(39, 1.0)).has_value());
   EXPECT_EQ(steady_state_start(std::vector<double>(40, 1.0)), 0u);
+}
+
+// The stop rule: converged errors at their targets, and the band's P^p balancing the wall's
+// load (a packing still dilating has neither a steady phi nor a balanced band).
+TEST(StopRule, NeedsTheTargetsAndTheBandInPressureBalance) {
+  auto value = [](double mean, double err) {
+    BlockAverage b;
+    b.mean = mean;
+    b.std_error = err;
+    b.converged = true;
+    return b;
+  };
+  Summary s;
+  s.steady = true;
+  s.values["mu"] = value(0.4, 0.004);
+  s.values["phi"] = value(0.78, 0.0008);
+  const std::map<std::string, double> targets = {{"mu", 0.005}, {"phi", 0.001}};
+  EXPECT_TRUE(targets_reached(s, targets));  // no pressures recorded: errors only
+  s.values["cell.normal_stress_top"] = value(1.0, 0.01);
+  s.values["pressure"] = value(1.09, 0.02);
+  EXPECT_TRUE(targets_reached(s, targets));
+  s.values["pressure"] = value(1.11, 0.02);
+  EXPECT_FALSE(targets_reached(s, targets));
+  s.values["pressure"] = value(0.89, 0.02);
+  EXPECT_FALSE(targets_reached(s, targets));
+  EXPECT_TRUE(targets_reached(s, targets, 0.15));
+  s.values["pressure"] = value(std::nan(""), 0.02);
+  EXPECT_FALSE(targets_reached(s, targets, 0.15));
+  s.values["pressure"] = value(1.0, 0.02);
+  s.values["phi"].std_error = 0.0011;
+  EXPECT_FALSE(targets_reached(s, targets));
+  s.values["phi"].std_error = 0.0009;
+  s.values["phi"].converged = false;
+  EXPECT_FALSE(targets_reached(s, targets));
 }
 
 }  // namespace
