@@ -33,14 +33,20 @@ const PairForces& ContactForces::pairs() const {
   return pairs_;
 }
 
-template <bool Record>
-double ContactForces::evaluate(Scene& s) {
+/// The kernel: Luding's law over the listed pairs [k_begin, k_end) of s.neighbours (their
+/// springs updated), the forces added into `out`, the touching pairs' indices left in
+/// touching_out[0, contacts), and with Record every touching pair appended to `record`.
+template <bool Record, bool Split>
+ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams c,
+                                                   std::size_t k_begin, std::size_t k_end,
+                                                   std::uint32_t* touching_out, const Out out,
+                                                   PairForces* record) {
+  // c and out by value: held in registers, not reloaded after each store through fx (which
+  // might alias a double of the caller's).
   const Particles& p = s.particles;
-  Forces& f = s.forces;
   NeighbourList& nl = s.neighbours;
   const Box box = s.box;
   const double dt = s.dt;
-  const LudingParams c = params_;
   // Local __restrict pointers: the vectors' data pointers are loaded once, not after every store.
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -52,20 +58,18 @@ double ContactForces::evaluate(Scene& s) {
   const std::uint32_t* __restrict first = nl.first.data();
   const std::uint32_t* __restrict second = nl.second.data();
   double* __restrict history = nl.history.data();
-  double* __restrict fx = f.fx.data();
-  double* __restrict fy = f.fy.data();
-  double* __restrict torque = f.torque.data();
+  double* __restrict fx = out.fx;
+  double* __restrict fy = out.fy;
+  double* __restrict torque = out.torque;
+  std::uint32_t* __restrict touching = touching_out;
   // Pass 1, branch-free over every listed pair: which pairs touch (their indices, in order,
-  // into touching_), and the spring of every open pair forgotten. Pass 2 evaluates only the
+  // into touching), and the spring of every open pair forgotten. Pass 2 evaluates only the
   // touching pairs, in the same order: the same arithmetic as one loop with a branch, without
   // the mispredicted branch and with the few registers of a short loop.
-  const std::size_t n_pairs = nl.size();
-  touching_.resize(n_pairs);
-  std::uint32_t* __restrict touching = touching_.data();
   const double lx = box.lx, half = 0.5 * box.lx;
   std::size_t n_contacts = 0;
   double released = 0.0;  // sum of xi^2 of the springs forgotten at this evaluation
-  for (std::size_t k = 0; k < n_pairs; ++k) {
+  for (std::size_t k = k_begin; k < k_end; ++k) {
     const std::uint32_t i = first[k], j = second[k];
     const double d = x[i] - x[j];
     // Box::wrap_dx; GCC branches here, and a select would cost more than the rare mispredicted
@@ -98,32 +102,110 @@ double ContactForces::evaluate(Scene& s) {
                                            omega[i], omega[j], dt, history[k]);
     fx[i] += r.fx;
     fy[i] += r.fy;
-    fx[j] -= r.fx;
-    fy[j] -= r.fy;
-    torque[i] += r.torque_i;
-    torque[j] += r.torque_j;
+    if (!Split || j < out.own_end) {  // with Split, almost always: j is near i
+      fx[j] -= r.fx;
+      fy[j] -= r.fy;
+      torque[i] += r.torque_i;
+      torque[j] += r.torque_j;
+    } else {
+      torque[i] += r.torque_i;
+      out.far->push_back({j, -r.fx, -r.fy, r.torque_j});
+    }
     power += r.power_dissipated;
     n_sliding += r.sliding;
     n_bulk += (kind[i] == Kind::bulk && kind[j] == Kind::bulk);
     worst = std::max(worst, (reach - dist) / (2.0 * std::min(ri, rj)));
     if constexpr (Record) {
-      pairs_.i.push_back(i);
-      pairs_.j.push_back(j);
-      pairs_.fx.push_back(r.fx);
-      pairs_.fy.push_back(r.fy);
-      pairs_.sliding.push_back(r.sliding);
+      record->i.push_back(i);
+      record->j.push_back(j);
+      record->fx.push_back(r.fx);
+      record->fy.push_back(r.fy);
+      record->sliding.push_back(r.sliding);
     }
   }
-  contacts = n_contacts;
-  sliding = n_sliding;
-  bulk_contacts = n_bulk;
-  max_relative_overlap = worst;
-  return power;
+  return {power, worst, n_contacts, n_sliding, n_bulk};
 }
 
-}  // namespace densus
+namespace {
+template <class T>
+void append(std::vector<T>& to, const std::vector<T>& from) {
+  to.insert(to.end(), from.begin(), from.end());
+}
+}  // namespace
 
-namespace densus {
+template <bool Record>
+double ContactForces::evaluate(Scene& s) {
+  Forces& f = s.forces;
+  const NeighbourList& nl = s.neighbours;
+  const std::size_t n_pairs = nl.size(), n = s.particles.size();
+  touching_.resize(n_pairs);
+  std::uint32_t* touching = touching_.data();
+  const int count = threads_.for_particles(n);
+  Tally sum;
+  if (count <= 1) {
+    const Out out{f.fx.data(), f.fy.data(), f.torque.data()};
+    sum = evaluate_pairs<Record, false>(s, params_, 0, n_pairs, touching, out, &pairs_);
+  } else {
+    // Chunk c: the rows of the grains [grain[c], grain[c+1]), which are the pairs
+    // [pair[c], pair[c+1]); cut at the row of pair c n_pairs / count.
+    const std::size_t t = static_cast<std::size_t>(count);
+    std::vector<std::size_t> grain(t + 1, n), pair(t + 1, n_pairs);
+    grain[0] = pair[0] = 0;
+    for (std::size_t c = 1; c < t; ++c) {
+      const std::size_t k = chunk_begin(n_pairs, count, static_cast<int>(c));
+      grain[c] = k < n_pairs ? std::max<std::size_t>(nl.first[k], grain[c - 1]) : n;
+      pair[c] = static_cast<std::size_t>(
+          std::lower_bound(nl.first.begin(), nl.first.end(), grain[c]) - nl.first.begin());
+    }
+    chunks_.resize(t);
+#pragma omp parallel num_threads(count)
+    {
+#pragma omp for schedule(static, 1)
+      for (std::size_t c = 0; c < t; ++c) {
+        Chunk& chunk = chunks_[c];
+        chunk.far.clear();
+        chunk.pairs.clear();
+        const Out out{f.fx.data(), f.fy.data(), f.torque.data(), grain[c + 1], &chunk.far};
+        chunk.tally = evaluate_pairs<Record, true>(s, params_, pair[c], pair[c + 1],
+                                                   touching + pair[c], out,
+                                                   c == 0 ? &pairs_ : &chunk.pairs);
+      }
+      // The owner of each grain adds the far forces on it, chunks in order.
+#pragma omp for schedule(static, 1)
+      for (std::size_t d = 1; d < t; ++d)
+        for (std::size_t c = 0; c < d; ++c)
+          for (const FarForce& e : chunks_[c].far)
+            if (e.j >= grain[d] && e.j < grain[d + 1]) {
+              f.fx[e.j] += e.fx;
+              f.fy[e.j] += e.fy;
+              f.torque[e.j] += e.torque;
+            }
+    }
+    sum = chunks_[0].tally;
+    for (std::size_t c = 1; c < t; ++c) {
+      const Tally& part = chunks_[c].tally;
+      sum.power += part.power;
+      sum.worst = std::max(sum.worst, part.worst);
+      sum.contacts += part.contacts;
+      sum.sliding += part.sliding;
+      sum.bulk += part.bulk;
+      if constexpr (Record) {
+        const PairForces& from = chunks_[c].pairs;
+        append(pairs_.i, from.i);
+        append(pairs_.j, from.j);
+        append(pairs_.fx, from.fx);
+        append(pairs_.fy, from.fy);
+        append(pairs_.sliding, from.sliding);
+      }
+    }
+  }
+  contacts = sum.contacts;
+  sliding = sum.sliding;
+  bulk_contacts = sum.bulk;
+  max_relative_overlap = sum.worst;
+  return sum.power;
+}
+
 double contact_elastic_energy(const Scene& s, const LudingParams& c) {
   const Particles& p = s.particles;
   const NeighbourList& nl = s.neighbours;
@@ -136,4 +218,5 @@ double contact_elastic_energy(const Scene& s, const LudingParams& c) {
   }
   return e;
 }
+
 }  // namespace densus

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/contact_forces.hpp"
 #include "engine/lubrication.hpp"
 #include "engine/scene.hpp"
 #include "engine/units.hpp"
@@ -10,8 +11,15 @@
 namespace densus {
 
 void StepPipeline::add(std::unique_ptr<ForceTerm> term) {
+  if (auto* contacts = dynamic_cast<ContactForces*>(term.get())) contacts->set_threads(threads_);
   terms.push_back(std::move(term));
   power.push_back(0.0);
+}
+
+void StepPipeline::set_threads(const Threads& t) {
+  threads_ = t;
+  for (auto& term : terms)
+    if (auto* contacts = dynamic_cast<ContactForces*>(term.get())) contacts->set_threads(t);
 }
 
 double smallest_contact_time(const LudingParams& c, double d_min) {
@@ -50,6 +58,15 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
 namespace {
 /// Which half kick of the step: the real trajectory (ledger and fluid deposits) or the predictor.
 enum class Kick : bool { predict = false, record = true };
+
+/// Runs body(begin, end) on the `chunks` fixed pieces of [0, n) (chunk_begin), in parallel when
+/// there are several; one chunk is the plain call body(0, n).
+template <class Body>
+void for_chunks(std::size_t n, int chunks, const Body& body) {
+  if (chunks <= 1) return body(std::size_t{0}, n);
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) body(chunk_begin(n, chunks, c), chunk_begin(n, chunks, c + 1));
+}
 
 // The dry kicks, one component at a time: loops over __restrict pointer parameters, so that GCC
 // vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
@@ -112,7 +129,7 @@ void open_rotation(std::size_t n, double h, double* __restrict w, double* __rest
 }
 
 /// Steps 1-4 of the dry step for the bulk grains and the wall bodies, leaving s.forces zero.
-void dry_open_step(Scene& s, double dt) {
+void dry_open_step(Scene& s, double dt, int threads) {
   const double h = 0.5 * dt;
   Particles& p = s.particles;
   Forces& f = s.forces;
@@ -131,12 +148,15 @@ void dry_open_step(Scene& s, double dt) {
     body->y += body->vy * dt;
   }
   w.top.vy += w.top_acceleration(s.box) * h;
-  open_x(n, h, dt, s.box.lx, p.x.data() + b, p.vx.data() + b, half.vx.data(), f.fx.data() + b,
-         p.inv_mass.data() + b);
-  open_y(n, h, dt, p.y.data() + b, p.vy.data() + b, half.vy.data(), f.fy.data() + b,
-         p.inv_mass.data() + b);
-  open_rotation(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
-                p.inv_inertia.data() + b);
+  for_chunks(n, threads, [&](std::size_t lo, std::size_t hi) {  // grains lo..hi of the bulk
+    const std::size_t m = hi - lo, g = b + lo;
+    open_x(m, h, dt, s.box.lx, p.x.data() + g, p.vx.data() + g, half.vx.data() + lo,
+           f.fx.data() + g, p.inv_mass.data() + g);
+    open_y(m, h, dt, p.y.data() + g, p.vy.data() + g, half.vy.data() + lo, f.fy.data() + g,
+           p.inv_mass.data() + g);
+    open_rotation(m, h, p.omega.data() + g, half.omega.data() + lo, f.torque.data() + g,
+                  p.inv_inertia.data() + g);
+  });
   // The wall grains' forces, outside the bulk range.
   for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
     std::fill(a->begin(), a->begin() + b, 0.0);
@@ -144,12 +164,17 @@ void dry_open_step(Scene& s, double dt) {
   }
 }
 
-void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half) {
+void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half, int threads) {
   const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
-  kick_from(n, h, p.vx.data() + b, half.vx.data(), f.fx.data() + b, p.inv_mass.data() + b);
-  kick_from(n, h, p.vy.data() + b, half.vy.data(), f.fy.data() + b, p.inv_mass.data() + b);
-  kick_from(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
-            p.inv_inertia.data() + b);
+  for_chunks(n, threads, [&](std::size_t lo, std::size_t hi) {
+    const std::size_t m = hi - lo, g = b + lo;
+    kick_from(m, h, p.vx.data() + g, half.vx.data() + lo, f.fx.data() + g,
+              p.inv_mass.data() + g);
+    kick_from(m, h, p.vy.data() + g, half.vy.data() + lo, f.fy.data() + g,
+              p.inv_mass.data() + g);
+    kick_from(m, h, p.omega.data() + g, half.omega.data() + lo, f.torque.data() + g,
+              p.inv_inertia.data() + g);
+  });
 }
 
 /// x = fold(x + v dt) over n grains: Box::fold_x written as a select of the shift, so that GCC
@@ -220,6 +245,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
   const double dt = s.dt;
   Particles& p = s.particles;
   FluidCoupling* fluid = pipeline.fluid.get();
+  const int threads = pipeline.threads().for_particles(p.size());
   // Dashpots need the velocity at the end of the step: predict it with the old forces, then
   // correct from the half-step velocity with the new ones. This keeps velocity-dependent
   // forces second order (the half-step velocity alone would lag by dt/2: first order).
@@ -235,13 +261,13 @@ void advance(Scene& s, StepPipeline& pipeline) {
     half.omega.assign(p.omega.begin() + p.bulk_begin, p.omega.begin() + p.bulk_end);
     half_kick(s, *fluid, 0.5 * dt, Kick::predict);
   } else {  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
-    dry_open_step(s, dt);
+    dry_open_step(s, dt, threads);
   }
   s.walls.place_grains(p, s.box);
-  if (s.neighbours.needs_rebuild(p, s.box)) {
+  if (s.neighbours.needs_rebuild(p, s.box, threads)) {
     if (!fluid && !pipeline.lubrication && s.neighbours.sort_due(bulk_count(s)))
       sort_bulk_grains(s);
-    s.neighbours.build(p, s.box);
+    s.neighbours.build(p, s.box, threads);
   }
   if (fluid)
     compute_forces(s, pipeline);
@@ -254,7 +280,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
     std::copy(half.omega.begin(), half.omega.end(), p.omega.begin() + p.bulk_begin);
     half_kick(s, *fluid, 0.5 * dt, Kick::record);
   } else {  // dry: the restore is fused into the closing kick (bit-identical)
-    dry_kick_from(p, s.forces, 0.5 * dt, half);
+    dry_kick_from(p, s.forces, 0.5 * dt, half, threads);
     s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);
   }
   s.walls.place_grains(p, s.box);

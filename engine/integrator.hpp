@@ -46,6 +46,10 @@
 //                    own balance, exact per solve with the semi-implicit profile (fluid_profile.hpp).
 // Split: grains  injected - wall_power + to_grain_power = power[...] + drag_power + d stored/dt
 //        fluid   wall_power = fluid_power + to_grain_power      (FluidCoupling accessors)
+//
+// Threads (engine/threads.hpp, StepPipeline::set_threads): above the size threshold the dry
+// kicks and drift, needs_rebuild, the list build and the contact term run on the threads; the
+// other terms, the wall bodies, the fluid and the films stay serial.
 #include <memory>
 #include <vector>
 
@@ -53,6 +57,7 @@
 #include "engine/fluid_coupling.hpp"
 #include "engine/lubrication.hpp"
 #include "engine/force_term.hpp"
+#include "engine/threads.hpp"
 
 namespace densus {
 
@@ -74,13 +79,20 @@ struct StepPipeline {
   std::unique_ptr<Lubrication> lubrication;
   double lubrication_power = 0.0;  ///< "lubrication", Gamma_lubr over the last step
 
+  /// Adds a term; a contact term gets the pipeline's threads.
   void add(std::unique_ptr<ForceTerm> term);
+  /// The step's threads (and those of its contact terms).
+  const Threads& threads() const { return threads_; }
+  void set_threads(const Threads& t);
   template <class T>
   T* find() const {
     for (auto& t : terms)
       if (auto* p = dynamic_cast<T*>(t.get())) return p;
     return nullptr;
   }
+
+ private:
+  Threads threads_;
 };
 
 /// Smallest binary contact time (closed form, pair of diameter d_min); for an overdamped

@@ -3,29 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/threads.hpp"
+
 namespace densus {
 
 namespace {
 bool listable(const Particles& p, std::size_t i, std::size_t j) {
   return p.kind[i] == Kind::bulk || p.kind[j] == Kind::bulk;
 }
-}  // namespace
 
-bool NeighbourList::needs_rebuild(const Particles& p, const Box& box) const {
-  if (x_built_.size() != p.size()) return true;
-  // Almost always false: a branch-free scan that GCC vectorises (local __restrict pointers,
-  // Box::wrap_dx as a select of the shift, the tests summed as 0/1 in a double: GCC vectorises
-  // neither an OR nor a max of doubles here), with an exit only between blocks.
-  const double limit2 = 0.25 * skin_ * skin_;
-  const double lx = box.lx, half = 0.5 * box.lx;
-  const double* __restrict x = p.x.data();
-  const double* __restrict y = p.y.data();
-  const double* __restrict x0 = x_built_.data();
-  const double* __restrict y0 = y_built_.data();
-  const std::size_t n = p.size();
+/// True when a grain of [begin, end) has moved more than sqrt(limit2) from (x0, y0).
+/// Almost always false: a branch-free scan that GCC vectorises (__restrict pointers,
+/// Box::wrap_dx as a select of the shift, the tests summed as 0/1 in a double: GCC vectorises
+/// neither an OR nor a max of doubles here), with an exit only between blocks.
+bool moved_beyond(std::size_t begin, std::size_t end, double limit2, double lx,
+                  const double* __restrict x, const double* __restrict y,
+                  const double* __restrict x0, const double* __restrict y0) {
+  const double half = 0.5 * lx;
   constexpr std::size_t block = 256;
-  for (std::size_t b = 0; b < n; b += block) {
-    const std::size_t e = std::min(n, b + block);
+  for (std::size_t b = begin; b < end; b += block) {
+    const std::size_t e = std::min(end, b + block);
     double moved = 0.0;
     for (std::size_t i = b; i < e; ++i) {
       const double d = x[i] - x0[i];
@@ -41,8 +38,75 @@ bool NeighbourList::needs_rebuild(const Particles& p, const Box& box) const {
   }
   return false;
 }
+}  // namespace
 
-void NeighbourList::build(const Particles& p, const Box& box) {
+bool NeighbourList::needs_rebuild(const Particles& p, const Box& box, int threads) const {
+  if (x_built_.size() != p.size()) return true;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const std::size_t n = p.size();
+  const double *x = p.x.data(), *y = p.y.data(), *x0 = x_built_.data(), *y0 = y_built_.data();
+  if (threads <= 1) return moved_beyond(0, n, limit2, box.lx, x, y, x0, y0);
+  bool moved = false;
+#pragma omp parallel for num_threads(threads) schedule(static, 1) reduction(|| : moved)
+  for (int c = 0; c < threads; ++c)
+    moved = moved_beyond(chunk_begin(n, threads, c), chunk_begin(n, threads, c + 1), limit2,
+                         box.lx, x, y, x0, y0) || moved;
+  return moved;
+}
+
+namespace {
+/// The cells of a build, and the list it replaces (rows of the old pairs by first grain).
+struct BuildInput {
+  const Particles& p;
+  Box box;
+  double range, skin;
+  int ncx, ncy;
+  const std::uint32_t *cell_of, *cell_start, *cell_grains;
+  const std::uint32_t *old_row, *old_second;
+  const double* old_history;
+};
+
+/// Appends the rows of the grains [begin, end) to (first, second, history): every listable
+/// j > i closer than the cut, ascending, its spring carried over from the old list. (A
+/// branch-free version of the candidate loop ran more instructions and ~25 % slower at
+/// N = 1000.)
+void add_rows(const BuildInput& in, std::size_t begin, std::size_t end,
+              std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& second,
+              std::vector<double>& history, std::vector<std::uint32_t>& row) {
+  const Particles& p = in.p;
+  const int ncx = in.ncx, ncy = in.ncy;
+  for (std::size_t i = begin; i < end; ++i) {
+    const int cx = static_cast<int>(in.cell_of[i] % ncx), cy = static_cast<int>(in.cell_of[i] / ncx);
+    row.clear();
+    for (int oy = -1; oy <= 1; ++oy) {
+      const int yy = cy + oy;
+      if (yy < 0 || yy >= ncy) continue;
+      for (int ox = (ncx == 1 ? 0 : -1); ox <= (ncx == 1 ? 0 : 1); ++ox) {
+        const int xx = (cx + ox + ncx) % ncx;
+        const std::size_t c = static_cast<std::size_t>(yy) * ncx + xx;
+        for (std::uint32_t k = in.cell_start[c]; k < in.cell_start[c + 1]; ++k) {
+          const std::uint32_t j = in.cell_grains[k];
+          if (j <= i || !listable(p, i, j)) continue;
+          const double dx = in.box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
+          const double cut = p.radius[i] + p.radius[j] + in.range + in.skin;
+          if (dx * dx + dy * dy < cut * cut) row.push_back(j);
+        }
+      }
+    }
+    std::sort(row.begin(), row.end());
+    for (std::uint32_t j : row) {
+      double xi = 0.0;
+      for (std::uint32_t k = in.old_row[i]; k < in.old_row[i + 1]; ++k)
+        if (in.old_second[k] == j) { xi = in.old_history[k]; break; }
+      first.push_back(static_cast<std::uint32_t>(i));
+      second.push_back(j);
+      history.push_back(xi);
+    }
+  }
+}
+}  // namespace
+
+void NeighbourList::build(const Particles& p, const Box& box, int threads) {
   const std::size_t n = p.size();
   double rmax = 0.0, ymin = 1e300, ymax = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,37 +144,47 @@ void NeighbourList::build(const Particles& p, const Box& box) {
   for (std::uint32_t i : first) ++old_row[i + 1];
   for (std::size_t i = 0; i < n; ++i) old_row[i + 1] += old_row[i];
 
+  const BuildInput in{p, box, range_, skin_, ncx, ncy, cell_of.data(), cell_start_.data(),
+                      cell_grains_.data(), old_row.data(), old_second.data(),
+                      old_history.data()};
   first.clear();
   second.clear();
   history.clear();
-  std::vector<std::uint32_t> row;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = static_cast<int>(cell_of[i] % ncx), cy = static_cast<int>(cell_of[i] / ncx);
-    row.clear();
-    for (int oy = -1; oy <= 1; ++oy) {
-      const int yy = cy + oy;
-      if (yy < 0 || yy >= ncy) continue;
-      for (int ox = (ncx == 1 ? 0 : -1); ox <= (ncx == 1 ? 0 : 1); ++ox) {
-        const int xx = (cx + ox + ncx) % ncx;
-        const std::size_t c = static_cast<std::size_t>(yy) * ncx + xx;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const std::uint32_t j = cell_grains_[k];
-          if (j <= i || !listable(p, i, j)) continue;
-          const double dx = box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
-          const double cut = p.radius[i] + p.radius[j] + range_ + skin_;
-          if (dx * dx + dy * dy < cut * cut) row.push_back(j);
-        }
+  if (threads <= 1) {
+    std::vector<std::uint32_t> row;
+    add_rows(in, 0, n, first, second, history, row);
+  } else {
+    // Each chunk of grains builds its rows apart; the rows are then laid end to end in chunk
+    // order: the same list as one thread builds.
+    const std::size_t t = static_cast<std::size_t>(threads);
+    chunk_rows_.resize(t);
+    std::vector<std::size_t> offset(t + 1, 0);
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static, 1)
+      for (std::size_t c = 0; c < t; ++c) {
+        ChunkRows& r = chunk_rows_[c];
+        r.first.clear();
+        r.second.clear();
+        r.history.clear();
+        const int k = static_cast<int>(c);
+        add_rows(in, chunk_begin(n, threads, k), chunk_begin(n, threads, k + 1), r.first,
+                 r.second, r.history, r.row);
       }
-    }
-    std::sort(row.begin(), row.end());
-    for (std::uint32_t j : row) {
-      double xi = 0.0;
-      if (i + 1 < old_row.size())
-        for (std::uint32_t k = old_row[i]; k < old_row[i + 1]; ++k)
-          if (old_second[k] == j) { xi = old_history[k]; break; }
-      first.push_back(static_cast<std::uint32_t>(i));
-      second.push_back(j);
-      history.push_back(xi);
+#pragma omp single
+      {
+        for (std::size_t c = 0; c < t; ++c) offset[c + 1] = offset[c] + chunk_rows_[c].first.size();
+        first.resize(offset[t]);
+        second.resize(offset[t]);
+        history.resize(offset[t]);
+      }
+#pragma omp for schedule(static, 1)
+      for (std::size_t c = 0; c < t; ++c) {
+        const ChunkRows& r = chunk_rows_[c];
+        std::copy(r.first.begin(), r.first.end(), first.begin() + offset[c]);
+        std::copy(r.second.begin(), r.second.end(), second.begin() + offset[c]);
+        std::copy(r.history.begin(), r.history.end(), history.begin() + offset[c]);
+      }
     }
   }
   x_built_ = p.x;

@@ -18,10 +18,12 @@ class NeighbourList {
  public:
   explicit NeighbourList(double skin = 0.15, double range = 0.0) : skin_(skin), range_(range) {}
 
-  /// Rebuilds the list and carries the tangential history of pairs that remain listed.
-  void build(const Particles& p, const Box& box);
-  /// True when a grain has moved more than skin/2 since the last build (or never built).
-  bool needs_rebuild(const Particles& p, const Box& box) const;
+  /// Rebuilds the list and carries the tangential history of pairs that remain listed. With
+  /// threads > 1, chunks of rows are built in parallel and laid end to end: the same list.
+  void build(const Particles& p, const Box& box, int threads = 1);
+  /// True when a grain has moved more than skin/2 since the last build (or never built). With
+  /// threads > 1 the grains are scanned in that many chunks in parallel (the same answer).
+  bool needs_rebuild(const Particles& p, const Box& box, int threads = 1) const;
 
   double skin() const { return skin_; }
   /// Positions at the last build (for checkpoints: the rebuild schedule is part of the state).
@@ -61,6 +63,12 @@ class NeighbourList {
   std::vector<double> x_built_, y_built_;
   // Scratch kept between builds to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_grains_, row_start_;
+  /// The rows one thread builds (a cache line of its own: its vectors grow as it builds).
+  struct alignas(64) ChunkRows {
+    std::vector<std::uint32_t> first, second, row;
+    std::vector<double> history;
+  };
+  std::vector<ChunkRows> chunk_rows_;
 };
 
 /// The bulk grains [bulk_begin, bulk_end) in cell order: cells of side about `cell` (equal

@@ -284,6 +284,9 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
                     std::map<std::string, std::vector<double>>& series, const RunHooks& hooks) {
   Engine e;
   e.contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
+  Threads threads;
+  threads.count = static_cast<int>(p.threads);
+  e.pipeline.set_threads(threads);
   e.pipeline.add(std::make_unique<ContactForces>(e.contact));
   const ControlNumbers cn = control_numbers(p);
   const double shear_rate = cn.shear_rate;

@@ -1,6 +1,6 @@
 #pragma once
-// Runs the chains' engine runs as child processes, `jobs` at a time (one core each:
-// OMP_NUM_THREADS=1 unless set). Each child is `densus_run key=value ...`, with stdout and
+// Runs the chains' engine runs as child processes, `jobs` at a time (one core each: the
+// engine's `threads` defaults to 1; OMP_NUM_THREADS=1 unless set, for any library's threads). Each child is `densus_run key=value ...`, with stdout and
 // stderr appended to the run's own log, in its own process group (so a terminal's Ctrl-C
 // reaches only the runner), and with SIGTERM as its parent-death signal (a runner killed
 // by -9 still stops its children, which checkpoint and exit).

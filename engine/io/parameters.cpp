@@ -67,6 +67,9 @@ const std::vector<Row>& rows() {
       {{"start_from", "path", "start from this point's final state (.state.h5); empty = fresh"},
        &RunParams::start_from},
       {{"output", "path", "result file (HDF5)"}, &RunParams::output},
+      {{"threads", "1",
+        "threads of a step, used from 16000 particles on (campaigns: 1, one process a point)"},
+       &RunParams::threads},
   };
   return table;
 }
@@ -220,6 +223,7 @@ void validate(const RunParams& p) {
   require(p.check_strain > 0.0, "check_strain", "must be > 0");
   require(p.checkpoint_seconds > 0.0, "checkpoint_seconds", "must be > 0");
   require(!p.output.empty(), "output", "must not be empty");
+  require(p.threads >= 1 && p.threads <= 256, "threads", "must lie in [1, 256]");
 }
 
 ControlNumbers control_numbers(const RunParams& p) {

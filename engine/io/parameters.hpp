@@ -45,6 +45,8 @@ struct RunParams {
   double checkpoint_seconds = 60.0;  ///< wall-clock time between two checkpoints
   std::string start_from;       ///< final state (.state.h5) of another point, or empty
   std::string output = "results/run.h5";
+  // The machine.
+  std::int64_t threads = 1;  ///< threads of a step of >= 16000 particles (engine/threads.hpp)
 };
 
 /// One row of the parameter table.
