@@ -99,10 +99,17 @@ std::string describe(const Run& r, const Chain& c) {
   return r.id + "  " + c.campaign() + "  " + buf + "  " + c.point().label;
 }
 
+/// Engine cost per particle-step for --dry-run, measured at N ~ 1000 on the 2-core machine of
+/// the README (quiet, densus_run's own figure): dry 20 ns, with drag and the fluid profile 50,
+/// with lubrication films too 240.
+double ns_per_particle_step(const RunParams& p) {
+  if (p.lubrication) return 240.0;
+  return p.I_over_J > 0.0 ? 50.0 : 20.0;
+}
+
 /// --dry-run: what would run now, with its estimated cost. Writes nothing.
 int dry_run(std::vector<Chain>& chains) {
-  constexpr double ns_per_particle_step = 30.0;
-  double total = 0.0;
+  double total = 0.0, seconds = 0.0;
   int to_run = 0;
   for (Chain& c : chains) {
     Run* r = c.next();
@@ -111,23 +118,26 @@ int dry_run(std::vector<Chain>& chains) {
     if (!r && c.waiting()) {  // a continuation: starts once the point before it is done
       ++to_run;
       const double cost = estimated_particle_steps(c.point().params);
+      const double t = cost * ns_per_particle_step(c.point().params) * 1e-9;
       total += cost;
+      seconds += t;
       std::printf("later  %s  %s  ~%s (continues from I=%g)\n", c.campaign().c_str(),
-                  c.point().label.c_str(),
-                  Progress::duration(cost * ns_per_particle_step * 1e-9).c_str(),
+                  c.point().label.c_str(), Progress::duration(t).c_str(),
                   c.predecessor()->point().params.inertial_number);
       continue;
     }
     if (!r) continue;
     ++to_run;
+    const double t = r->cost * ns_per_particle_step(r->params) * 1e-9;
     total += r->cost;
-    std::printf("run    %s  ~%s%s\n", describe(*r, c).c_str(),
-                Progress::duration(r->cost * ns_per_particle_step * 1e-9).c_str(),
+    seconds += t;
+    std::printf("run    %s  ~%s%s\n", describe(*r, c).c_str(), Progress::duration(t).c_str(),
                 c.point().control == Control::phi_target ? " (first of a phi search)" : "");
   }
-  std::printf("%d run(s) to start, ~%.3g particle-steps, ~%s of one core at %.0f ns each\n", to_run,
-              total, Progress::duration(total * ns_per_particle_step * 1e-9).c_str(),
-              ns_per_particle_step);
+  std::printf(
+      "%d run(s) to start, ~%.3g particle-steps, ~%s of one core (at 20 ns per particle-step "
+      "dry, 50 wet, 240 with lubrication; runs stopping on their error targets take less)\n",
+      to_run, total, Progress::duration(seconds).c_str());
   return 0;
 }
 
