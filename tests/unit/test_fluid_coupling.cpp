@@ -87,12 +87,7 @@ TEST(CoupledStep, FreeGrainRelaxesAtTheDragRateFarBeyondTheExplicitLimit) {
 Scene cluster(std::uint64_t seed, StepPipeline& pipeline, const LudingParams& c) {
   Scene s = walled_box(30.0, 0.2);
   Rng rng(seed);
-  for (int k = 0; k < 40; ++k) {
-    s.particles.add(rng.uniform(10, 16), rng.uniform(2, 8), rng.uniform(0.5, 1.5), Kind::bulk);
-    s.particles.vx.back() = rng.uniform(-1, 1);
-    s.particles.vy.back() = rng.uniform(-1, 1);
-    s.particles.omega.back() = rng.uniform(-1, 1);
-  }
+  scenes::add_random_grains(s, rng, 40, 10, 16, 2, 8);
   s.dt = contact_limited_dt(c, 0.5, 1.0 / 50);
   pipeline = scenes::contacts_only(c);
   scenes::finish(s, pipeline);

@@ -103,12 +103,7 @@ TEST(Lubrication, StableAndExactlyAccountedAtAnyViscosity) {
       lp.delta = delta;
       Scene s = scenes::free_grains(20.0);
       Rng rng(4);
-      for (int k = 0; k < 150; ++k) {
-        s.particles.add(rng.uniform(0, 20), rng.uniform(0, 10), rng.uniform(0.5, 1.5), Kind::bulk);
-        s.particles.vx.back() = rng.uniform(-1, 1);
-        s.particles.vy.back() = rng.uniform(-1, 1);
-        s.particles.omega.back() = rng.uniform(-1, 1);
-      }
+      scenes::add_random_grains(s, rng, 150, 0, 20, 0, 10);
       s.particles.bulk_end = s.particles.size();
       s.forces.resize(s.particles.size());
       Lubrication lub(lp);

@@ -210,30 +210,18 @@ TEST(Threads, NewtonThirdLawAndMomentumBalance) {
   LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
   Scene s = scenes::free_grains(200.0);
   Rng rng(9);
-  for (int k = 0; k < 300; ++k) {
-    s.particles.add(rng.uniform(80, 100), rng.uniform(0, 20), rng.uniform(0.5, 1.5), Kind::bulk);
-    s.particles.vx.back() = rng.uniform(-1, 1);
-    s.particles.vy.back() = rng.uniform(-1, 1);
-    s.particles.omega.back() = rng.uniform(-1, 1);
-  }
+  scenes::add_random_grains(s, rng, 300, 80, 100, 0, 20);
   s.dt = 1e-4;
   StepPipeline pipeline = scenes::contacts_only(c);
   pipeline.set_threads(threads(2));
   scenes::finish(s, pipeline);
   for (int step = 0; step < 50; ++step) {
     advance(s, pipeline);
-    double fx = 0, fy = 0, lz = 0, scale = 0;
-    for (std::size_t i = 0; i < s.particles.size(); ++i) {
-      fx += s.forces.fx[i];
-      fy += s.forces.fy[i];
-      lz += s.particles.x[i] * s.forces.fy[i] - s.particles.y[i] * s.forces.fx[i] +
-            s.forces.torque[i];
-      scale += std::abs(s.forces.fx[i]) + std::abs(s.forces.fy[i]);
-    }
-    ASSERT_GT(scale, 0.0);
-    EXPECT_LT(std::abs(fx), 1e-12 * scale);
-    EXPECT_LT(std::abs(fy), 1e-12 * scale);
-    EXPECT_LT(std::abs(lz), 1e-12 * scale * 100.0);  // arms up to ~100
+    const scenes::NetForce net = scenes::net_force(s);
+    ASSERT_GT(net.scale, 0.0);
+    EXPECT_LT(std::abs(net.fx), 1e-12 * net.scale);
+    EXPECT_LT(std::abs(net.fy), 1e-12 * net.scale);
+    EXPECT_LT(std::abs(net.lz), 1e-12 * net.scale * 100.0);  // arms up to ~100
   }
 }
 
