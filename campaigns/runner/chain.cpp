@@ -138,7 +138,10 @@ void link_continuations(std::vector<Chain>& chains) {
     std::sort(seq.begin(), seq.end(), [](const Chain* a, const Chain* b) {
       return a->point().params.inertial_number > b->point().params.inertial_number;
     });
-    for (std::size_t i = 1; i < seq.size(); ++i) seq[i]->set_predecessor(seq[i - 1]);
+    for (std::size_t i = 1; i < seq.size(); ++i) {
+      seq[i]->predecessor_ = seq[i - 1];
+      seq[i - 1]->successor_ = seq[i];
+    }
   }
 }
 

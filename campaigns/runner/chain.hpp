@@ -42,7 +42,8 @@ class Chain {
   /// Not over, but its predecessor is not over yet either.
   bool waiting() const { return !over_ && predecessor_ && !predecessor_->over(); }
   const Chain* predecessor() const { return predecessor_; }
-  void set_predecessor(const Chain* c) { predecessor_ = c; }
+  /// The continuation that starts from this point's final state, if any.
+  Chain* successor() const { return successor_; }
   bool failed() const { return failed_; }
   const Point& point() const { return point_; }
   const std::string& campaign() const { return campaign_; }
@@ -61,6 +62,8 @@ class Chain {
   std::deque<Run> runs_;
   std::optional<PhiSearch> search_;
   const Chain* predecessor_ = nullptr;  ///< continuation: the point whose final state we start from
+  Chain* successor_ = nullptr;          ///< and the one that starts from ours
+  friend void link_continuations(std::vector<Chain>& chains);
   bool busy_ = false, over_ = false, failed_ = false;
 };
 

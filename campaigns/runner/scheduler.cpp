@@ -151,15 +151,15 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       progress.event("search " + c.campaign() + " " + c.point().label + ": " + c.outcome());
     if (r) ready.push_back(r), owner.push_back(&c), cost_known += r->cost;
   };
-  // Every chain that can start; again while one ends, for a continuation may wait on it.
-  auto collect_all = [&] {
-    for (bool again = true; again;) {
-      again = false;
-      for (Chain& c : chains)
-        if (!c.over()) collect(c), again = again || c.over();
+  // A chain, then while it is over the continuation waiting on it, and so on down.
+  auto collect_from = [&](Chain& c) {
+    collect(c);
+    for (Chain* x = &c; x->over() && x->successor() && !x->successor()->over();) {
+      x = x->successor();
+      collect(*x);
     }
   };
-  collect_all();
+  for (Chain& c : chains) collect_from(c);
   changed();
 
   std::vector<Child> running;
@@ -207,7 +207,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       progress.event(event_line(*ch.run, *ch.chain, seconds));
       Chain* c = ch.chain;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
-      if (signals_seen == 0) collect(*c), collect_all();
+      if (signals_seen == 0) collect_from(*c);
       changed();
     }
     CampaignStatus status = count(chains);
