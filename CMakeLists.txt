@@ -14,6 +14,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction: the kernels compiled for AVX2/AVX-512 besides the baseline
+# (engine/contact_forces.cpp) then compute the same bits as the baseline. sqrt without errno, so
+# that it vectorises (the results are the same).
+add_compile_options(-ffp-contract=off -fno-math-errno)
 # GCC 12 reports false -Wrestrict warnings inside std::string's operator+ (GCC PR 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)

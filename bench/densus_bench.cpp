@@ -25,6 +25,7 @@
 // runs) show that the states agree, to the fluctuations of the smaller cells: in the N = 1000
 // cell z swings between 0.3 and 0.8 from one 0.05-strain window to the next.
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "engine/contact_forces.hpp"
+#include "engine/io/checkpoint.hpp"
 #include "engine/preparation.hpp"
 #include "engine/rng.hpp"
 #include "engine/units.hpp"
@@ -178,11 +180,56 @@ struct Timing {
 };
 }  // namespace
 
+/// --replay=FILE: the steady N = 1000 cell read from FILE (prepared and written there first if
+/// FILE does not exist), then `repeats` timed segments of `steps` steps, each from that same
+/// state (`particle_steps` / N steps). Every segment does the same work, so the fastest is the cost without the machine's
+/// noise (other jobs only add time), and two builds compare on one state, which the default
+/// mode cannot give them (each build prepares its own, and the cost follows z). state_hash
+/// (of the grains after the first segment) tells whether two builds step the same bits.
+void replay(const std::string& path, const LudingParams& contact, long particle_steps,
+            int repeats) {
+  Scene start;
+  if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+    std::fclose(f);
+    start = read_checkpoint(path).scene;
+  } else {
+    start = prepared_cell(1000, contact, Threads{});
+    write_checkpoint(path, start, {}, {}, {{"what", "densus_bench --replay state"}});
+  }
+  StepPipeline pipeline;
+  pipeline.add(std::make_unique<ContactForces>(contact));
+  std::vector<double> ns;
+  std::size_t contacts = 0;
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the final positions and velocities
+  const double np = static_cast<double>(start.particles.size());
+  const long steps = std::max<long>(1, particle_steps / static_cast<long>(np));
+  for (int r = 0; r < repeats; ++r) {
+    Scene s = start;
+    contacts = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) {
+      advance(s, pipeline);
+      contacts += pipeline.find<ContactForces>()->contacts;
+    }
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ns.push_back(1e9 * sec / (static_cast<double>(steps) * np));
+    if (r == 0)
+      for (const auto* v : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy})
+        for (double q : *v) hash = (hash ^ std::bit_cast<std::uint64_t>(q)) * 1099511628211ull;
+  }
+  std::printf("replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
+              "contacts_per_particle=%.4f steps=%ld repeats=%d strain=%.3f state_hash=%016llx\n",
+              path.c_str(), start.particles.size(), *std::min_element(ns.begin(), ns.end()),
+              median(ns), 2.0 * static_cast<double>(contacts) / (static_cast<double>(steps) * np),
+              steps, repeats, start.strain, static_cast<unsigned long long>(hash));
+}
+
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes = {1000, 4000, 16000, 64000}, threaded = {64000};
   int runs = 3, threads = 2;
   long particle_steps = 40'000'000;  // per timed run
   double tile_strain = 0.5;
+  std::string replay_path;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg.rfind("--sizes=", 0) == 0) {
@@ -194,19 +241,35 @@ int main(int argc, char** argv) {
     } else if (arg.rfind("--runs=", 0) == 0) {
       runs = std::atoi(arg.c_str() + 7);
     } else if (arg.rfind("--particle-steps=", 0) == 0) {
-      particle_steps = std::atol(arg.c_str() + 17);
+      particle_steps = static_cast<long>(std::strtod(arg.c_str() + 17, nullptr));  // 4e7 too
+    } else if (arg.rfind("--replay=", 0) == 0) {
+      replay_path = arg.substr(9);
     } else if (arg.rfind("--tile-strain=", 0) == 0) {
       tile_strain = std::atof(arg.c_str() + 14);
     } else {
       std::fprintf(stderr,
                    "usage: densus_bench [--sizes=1000,4000,16000,64000] [--threaded-sizes=64000] "
-                   "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5]\n"
+                   "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5] "
+                   "[--replay=FILE]\n"
                    "  every size runs on 1 thread; the threaded sizes also on --threads, with a "
-                   "speedup field (--threaded-sizes= for none)\n");
+                   "speedup field (--threaded-sizes= for none)\n"
+                   "  --replay=FILE: the N = 1000 cell from FILE (written first if absent), "
+                   "--runs segments of --particle-steps each from that state (default 20 of "
+                   "1e6)\n");
       return 2;
     }
   }
   const LudingParams contact = luding_from_restitution(1e4, 0.9, 0.4);
+  if (!replay_path.empty()) {
+    const bool given = std::any_of(argv + 1, argv + argc, [](const char* a) {
+      return std::string(a).rfind("--particle-steps=", 0) == 0;
+    });
+    const bool counted = std::any_of(argv + 1, argv + argc, [](const char* a) {
+      return std::string(a).rfind("--runs=", 0) == 0;
+    });
+    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20);
+    return 0;
+  }
   Threads serial, parallel, warm;
   parallel.count = threads;
   parallel.min_particles = 0;  // the bench measures where threads pay, so never falls back

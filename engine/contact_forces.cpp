@@ -33,13 +33,59 @@ const PairForces& ContactForces::pairs() const {
   return pairs_;
 }
 
+void ContactForces::Batch::resize(std::size_t n) {
+  for (auto* v : {&fx, &fy, &torque_i, &torque_j, &power, &xi, &sliding, &overlap}) v->resize(n);
+}
+
+namespace detail {
+/// Pass 2a of the kernel: Luding's law for the touching pairs touching[0, count), with no
+/// store into a grain's arrays, so that the loop vectorises (gathers of the grains' state,
+/// contiguous stores of the output). Compiled for AVX-512 and AVX2 besides the baseline and
+/// chosen at load time by the CPU; the build has no FMA contraction (-ffp-contract=off), so
+/// every version computes the same IEEE operations in the same order: the same bits as the
+/// baseline loop on any machine.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void
+luding_batch(const LudingParams c, double dt, double lx, std::size_t count,
+             const std::uint32_t* __restrict touching, const std::uint32_t* __restrict first,
+             const std::uint32_t* __restrict second, const double* __restrict x,
+             const double* __restrict y, const double* __restrict vx,
+             const double* __restrict vy, const double* __restrict omega,
+             const double* __restrict radius, const double* __restrict history,
+             double* __restrict fx, double* __restrict fy, double* __restrict torque_i,
+             double* __restrict torque_j, double* __restrict power, double* __restrict xi_out,
+             double* __restrict sliding, double* __restrict overlap) {
+  const double half = 0.5 * lx;
+  for (std::size_t m = 0; m < count; ++m) {
+    const std::uint32_t k = touching[m];
+    const std::uint32_t i = first[k], j = second[k];
+    const double d = x[i] - x[j];
+    const double dx = d > half ? d - lx : (d < -half ? d + lx : d);  // Box::wrap_dx
+    const double dy = y[i] - y[j];
+    const double ri = radius[i], rj = radius[j];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    double xi = history[k];
+    const ContactResult r = luding_contact(c, dx, dy, dist, ri, rj, vx[i] - vx[j], vy[i] - vy[j],
+                                           omega[i], omega[j], dt, xi);
+    fx[m] = r.fx;
+    fy[m] = r.fy;
+    torque_i[m] = r.torque_i;
+    torque_j[m] = r.torque_j;
+    power[m] = r.power_dissipated;
+    xi_out[m] = xi;
+    sliding[m] = r.sliding ? 1.0 : 0.0;
+    overlap[m] = (ri + rj - dist) / (2.0 * std::min(ri, rj));
+  }
+}
+}  // namespace detail
+
 /// The kernel: Luding's law over the listed pairs [k_begin, k_end) of s.neighbours (their
 /// springs updated), the forces added into `out`, the touching pairs' indices left in
 /// touching_out[0, contacts), and with Record every touching pair appended to `record`.
 template <bool Record, bool Split>
 ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams c,
                                                    std::size_t k_begin, std::size_t k_end,
-                                                   std::uint32_t* touching_out, const Out out,
+                                                   std::uint32_t* touching_out,
+                                                   const BatchOut batch, const Out out,
                                                    PairForces* record) {
   // c and out by value: held in registers, not reloaded after each store through fx (which
   // might alias a double of the caller's).
@@ -63,9 +109,12 @@ ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams 
   double* __restrict torque = out.torque;
   std::uint32_t* __restrict touching = touching_out;
   // Pass 1, branch-free over every listed pair: which pairs touch (their indices, in order,
-  // into touching), and the spring of every open pair forgotten. Pass 2 evaluates only the
-  // touching pairs, in the same order: the same arithmetic as one loop with a branch, without
-  // the mispredicted branch and with the few registers of a short loop.
+  // into touching), and the spring of every open pair forgotten. Pass 2a (luding_batch)
+  // evaluates the law for the touching pairs only, vectorised; pass 2b adds their forces to the
+  // grains, in the same order. The same arithmetic as one loop with a branch, without the
+  // mispredicted branch; the split into 2a and 2b, with AVX-512, measured 14.0 -> 11.8 ns per
+  // particle-step at N = 1068 (densus_bench --replay; with AVX2 or the baseline, about 5 %
+  // slower than one fused loop: their gathers do not pay).
   const double lx = box.lx, half = 0.5 * box.lx;
   std::size_t n_contacts = 0;
   double released = 0.0;  // sum of xi^2 of the springs forgotten at this evaluation
@@ -89,38 +138,37 @@ ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams 
     released += gone * gone;
   }
   double power = 0.5 * c.kt * released / dt, worst = 0.0;
+  detail::luding_batch(c, dt, lx, n_contacts, touching, first, second, x, y, vx, vy, omega,
+                       radius, history, batch.fx, batch.fy, batch.torque_i, batch.torque_j,
+                       batch.power, batch.xi, batch.sliding, batch.overlap);
+  // Pass 2b: the springs and forces of the touching pairs stored, in touching order.
   std::size_t n_sliding = 0, n_bulk = 0;
   for (std::size_t m = 0; m < n_contacts; ++m) {
     const std::uint32_t k = touching[m];
     const std::uint32_t i = first[k], j = second[k];
-    const double dx = box.wrap_dx(x[i] - x[j]);
-    const double dy = y[i] - y[j];
-    const double ri = radius[i], rj = radius[j];
-    const double reach = ri + rj;
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    const ContactResult r = luding_contact(c, dx, dy, dist, ri, rj, vx[i] - vx[j], vy[i] - vy[j],
-                                           omega[i], omega[j], dt, history[k]);
-    fx[i] += r.fx;
-    fy[i] += r.fy;
+    history[k] = batch.xi[m];
+    const double rfx = batch.fx[m], rfy = batch.fy[m];
+    fx[i] += rfx;
+    fy[i] += rfy;
     if (!Split || j < out.own_end) {  // with Split, almost always: j is near i
-      fx[j] -= r.fx;
-      fy[j] -= r.fy;
-      torque[i] += r.torque_i;
-      torque[j] += r.torque_j;
+      fx[j] -= rfx;
+      fy[j] -= rfy;
+      torque[i] += batch.torque_i[m];
+      torque[j] += batch.torque_j[m];
     } else {
-      torque[i] += r.torque_i;
-      out.far->push_back({j, -r.fx, -r.fy, r.torque_j});
+      torque[i] += batch.torque_i[m];
+      out.far->push_back({j, -rfx, -rfy, batch.torque_j[m]});
     }
-    power += r.power_dissipated;
-    n_sliding += r.sliding;
+    power += batch.power[m];
+    n_sliding += batch.sliding[m] != 0.0;
     n_bulk += (kind[i] == Kind::bulk && kind[j] == Kind::bulk);
-    worst = std::max(worst, (reach - dist) / (2.0 * std::min(ri, rj)));
+    worst = std::max(worst, batch.overlap[m]);
     if constexpr (Record) {
       record->i.push_back(i);
       record->j.push_back(j);
-      record->fx.push_back(r.fx);
-      record->fy.push_back(r.fy);
-      record->sliding.push_back(r.sliding);
+      record->fx.push_back(rfx);
+      record->fy.push_back(rfy);
+      record->sliding.push_back(batch.sliding[m] != 0.0);
     }
   }
   return {power, worst, n_contacts, n_sliding, n_bulk};
@@ -140,11 +188,20 @@ double ContactForces::evaluate(Scene& s) {
   const std::size_t n_pairs = nl.size(), n = s.particles.size();
   touching_.resize(n_pairs);
   std::uint32_t* touching = touching_.data();
+  batch_.resize(n_pairs);
+  // Chunk c's output starts at its first pair, as its touching list does.
+  auto batch_from = [this](std::size_t k) {
+    Batch& b = batch_;
+    return BatchOut{b.fx.data() + k,       b.fy.data() + k,    b.torque_i.data() + k,
+                    b.torque_j.data() + k, b.power.data() + k, b.xi.data() + k,
+                    b.sliding.data() + k,  b.overlap.data() + k};
+  };
   const int count = threads_.for_particles(n);
   Tally sum;
   if (count <= 1) {
     const Out out{f.fx.data(), f.fy.data(), f.torque.data()};
-    sum = evaluate_pairs<Record, false>(s, params_, 0, n_pairs, touching, out, &pairs_);
+    sum = evaluate_pairs<Record, false>(s, params_, 0, n_pairs, touching, batch_from(0), out,
+                                        &pairs_);
   } else {
     // Chunk c: the rows of the grains [grain[c], grain[c+1]), which are the pairs
     // [pair[c], pair[c+1]); cut at the row of pair c n_pairs / count.
@@ -167,7 +224,8 @@ double ContactForces::evaluate(Scene& s) {
         chunk.pairs.clear();
         const Out out{f.fx.data(), f.fy.data(), f.torque.data(), grain[c + 1], &chunk.far};
         chunk.tally = evaluate_pairs<Record, true>(s, params_, pair[c], pair[c + 1],
-                                                   touching + pair[c], out,
+                                                   touching + pair[c], batch_from(pair[c]),
+                                                   out,
                                                    c == 0 ? &pairs_ : &chunk.pairs);
       }
       // The owner of each grain adds the far forces on it, chunks in order.

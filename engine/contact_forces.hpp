@@ -79,17 +79,29 @@ class ContactForces final : public ForceTerm {
     Tally tally;
   };
 
+  /// The law's output for each touching pair of an evaluation, in touching order (pass 2a of
+  /// evaluate_pairs writes it, pass 2b adds it to the grains).
+  struct Batch {
+    std::vector<double> fx, fy, torque_i, torque_j, power, xi, sliding, overlap;
+    void resize(std::size_t n);
+  };
+  struct BatchOut {
+    double *fx, *fy, *torque_i, *torque_j, *power, *xi, *sliding, *overlap;
+  };
+
   template <bool Record>
   double evaluate(Scene& s);
   template <bool Record, bool Split>
   static Tally evaluate_pairs(Scene& s, LudingParams c, std::size_t k_begin, std::size_t k_end,
-                              std::uint32_t* touching, Out out, PairForces* record);
+                              std::uint32_t* touching, BatchOut batch, Out out,
+                              PairForces* record);
 
   LudingParams params_;
   Threads threads_;
   bool record_pairs_ = false, pairs_recorded_ = false;
   PairForces pairs_;
   std::vector<std::uint32_t> touching_;  ///< scratch: the touching pairs of an evaluation
+  Batch batch_;                          ///< scratch: their law's output
   std::vector<Chunk> chunks_;            ///< scratch of a threaded evaluation
 };
 
