@@ -187,7 +187,7 @@ struct Timing {
 /// mode cannot give them (each build prepares its own, and the cost follows z). state_hash
 /// (of the grains after the first segment) tells whether two builds step the same bits.
 void replay(const std::string& path, const LudingParams& contact, long particle_steps,
-            int repeats) {
+            int repeats, double skin) {
   Scene start;
   if (std::FILE* f = std::fopen(path.c_str(), "r")) {
     std::fclose(f);
@@ -196,21 +196,24 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
     start = prepared_cell(1000, contact, Threads{});
     write_checkpoint(path, start, {}, {}, {{"what", "densus_bench --replay state"}});
   }
+  if (skin > 0.0) start.neighbours.set_skin(skin);
   StepPipeline pipeline;
   pipeline.add(std::make_unique<ContactForces>(contact));
   std::vector<double> ns;
-  std::size_t contacts = 0;
+  std::size_t contacts = 0, pairs = 0, builds = 0;
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the final positions and velocities
   const double np = static_cast<double>(start.particles.size());
   const long steps = std::max<long>(1, particle_steps / static_cast<long>(np));
   for (int r = 0; r < repeats; ++r) {
     Scene s = start;
-    contacts = 0;
+    contacts = pairs = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) {
       advance(s, pipeline);
       contacts += pipeline.find<ContactForces>()->contacts;
+      pairs += s.neighbours.size();
     }
+    builds = s.neighbours.builds() - start.neighbours.builds();
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ns.push_back(1e9 * sec / (static_cast<double>(steps) * np));
     if (r == 0)
@@ -218,10 +221,12 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
         for (double q : *v) hash = (hash ^ std::bit_cast<std::uint64_t>(q)) * 1099511628211ull;
   }
   std::printf("replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
-              "contacts_per_particle=%.4f steps=%ld repeats=%d strain=%.3f state_hash=%016llx\n",
+              "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f steps=%ld "
+              "repeats=%d strain=%.3f state_hash=%016llx\n",
               path.c_str(), start.particles.size(), *std::min_element(ns.begin(), ns.end()),
               median(ns), 2.0 * static_cast<double>(contacts) / (static_cast<double>(steps) * np),
-              steps, repeats, start.strain, static_cast<unsigned long long>(hash));
+              static_cast<double>(pairs) / (static_cast<double>(steps) * np), builds,
+              start.neighbours.skin(), steps, repeats, start.strain, static_cast<unsigned long long>(hash));
 }
 
 int main(int argc, char** argv) {
@@ -230,6 +235,7 @@ int main(int argc, char** argv) {
   long particle_steps = 40'000'000;  // per timed run
   double tile_strain = 0.5;
   std::string replay_path;
+  double skin = 0.0;  // 0: the cell's own (0.15)
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg.rfind("--sizes=", 0) == 0) {
@@ -242,6 +248,8 @@ int main(int argc, char** argv) {
       runs = std::atoi(arg.c_str() + 7);
     } else if (arg.rfind("--particle-steps=", 0) == 0) {
       particle_steps = static_cast<long>(std::strtod(arg.c_str() + 17, nullptr));  // 4e7 too
+    } else if (arg.rfind("--skin=", 0) == 0) {
+      skin = std::atof(arg.c_str() + 7);
     } else if (arg.rfind("--replay=", 0) == 0) {
       replay_path = arg.substr(9);
     } else if (arg.rfind("--tile-strain=", 0) == 0) {
@@ -250,12 +258,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: densus_bench [--sizes=1000,4000,16000,64000] [--threaded-sizes=64000] "
                    "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5] "
-                   "[--replay=FILE]\n"
+                   "[--replay=FILE [--skin=0.15]]\n"
                    "  every size runs on 1 thread; the threaded sizes also on --threads, with a "
                    "speedup field (--threaded-sizes= for none)\n"
                    "  --replay=FILE: the N = 1000 cell from FILE (written first if absent), "
                    "--runs segments of --particle-steps each from that state (default 20 of "
-                   "1e6)\n");
+                   "1e6), --skin: the neighbour list's skin [d] from the saved state on\n");
       return 2;
     }
   }
@@ -267,7 +275,7 @@ int main(int argc, char** argv) {
     const bool counted = std::any_of(argv + 1, argv + argc, [](const char* a) {
       return std::string(a).rfind("--runs=", 0) == 0;
     });
-    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20);
+    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20, skin);
     return 0;
   }
   Threads serial, parallel, warm;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "engine/scene.hpp"
+#include "engine/simd.hpp"
 
 namespace densus {
 
@@ -40,20 +41,16 @@ void ContactForces::Batch::resize(std::size_t n) {
 namespace detail {
 /// Pass 2a of the kernel: Luding's law for the touching pairs touching[0, count), with no
 /// store into a grain's arrays, so that the loop vectorises (gathers of the grains' state,
-/// contiguous stores of the output). Compiled for AVX-512 and AVX2 besides the baseline and
-/// chosen at load time by the CPU; the build has no FMA contraction (-ffp-contract=off), so
-/// every version computes the same IEEE operations in the same order: the same bits as the
-/// baseline loop on any machine.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void
-luding_batch(const LudingParams c, double dt, double lx, std::size_t count,
-             const std::uint32_t* __restrict touching, const std::uint32_t* __restrict first,
-             const std::uint32_t* __restrict second, const double* __restrict x,
-             const double* __restrict y, const double* __restrict vx,
-             const double* __restrict vy, const double* __restrict omega,
-             const double* __restrict radius, const double* __restrict history,
-             double* __restrict fx, double* __restrict fy, double* __restrict torque_i,
-             double* __restrict torque_j, double* __restrict power, double* __restrict xi_out,
-             double* __restrict sliding, double* __restrict overlap) {
+/// contiguous stores of the output), for AVX-512 and AVX2 too (engine/simd.hpp: the same bits).
+DENSUS_SIMD_CLONES void luding_batch(
+    const LudingParams c, double dt, double lx, std::size_t count,
+    const std::uint32_t* __restrict touching, const std::uint32_t* __restrict first,
+    const std::uint32_t* __restrict second, const double* __restrict x,
+    const double* __restrict y, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict omega, const double* __restrict radius,
+    const double* __restrict history, double* __restrict fx, double* __restrict fy,
+    double* __restrict torque_i, double* __restrict torque_j, double* __restrict power,
+    double* __restrict xi_out, double* __restrict sliding, double* __restrict overlap) {
   const double half = 0.5 * lx;
   for (std::size_t m = 0; m < count; ++m) {
     const std::uint32_t k = touching[m];

@@ -26,6 +26,12 @@ class NeighbourList {
   bool needs_rebuild(const Particles& p, const Box& box, int threads = 1) const;
 
   double skin() const { return skin_; }
+  /// A new skin from the next step on: the list is rebuilt then, its springs carried over.
+  void set_skin(double skin) {
+    skin_ = skin;
+    x_built_.clear();
+    y_built_.clear();
+  }
   /// Positions at the last build (for checkpoints: the rebuild schedule is part of the state).
   const std::vector<double>& x_built() const { return x_built_; }
   const std::vector<double>& y_built() const { return y_built_; }
