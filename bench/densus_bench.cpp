@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "engine/contact_forces.hpp"
+#include "engine/fluid_coupling.hpp"
 #include "engine/io/checkpoint.hpp"
 #include "engine/preparation.hpp"
 #include "engine/rng.hpp"
@@ -187,7 +188,7 @@ struct Timing {
 /// mode cannot give them (each build prepares its own, and the cost follows z). state_hash
 /// (of the grains after the first segment) tells whether two builds step the same bits.
 void replay(const std::string& path, const LudingParams& contact, long particle_steps,
-            int repeats, double skin) {
+            int repeats, double skin, double viscosity) {
   Scene start;
   if (std::FILE* f = std::fopen(path.c_str(), "r")) {
     std::fclose(f);
@@ -197,8 +198,6 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
     write_checkpoint(path, start, {}, {}, {{"what", "densus_bench --replay state"}});
   }
   if (skin > 0.0) start.neighbours.set_skin(skin);
-  StepPipeline pipeline;
-  pipeline.add(std::make_unique<ContactForces>(contact));
   std::vector<double> ns;
   std::size_t contacts = 0, pairs = 0, builds = 0;
   std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the final positions and velocities
@@ -207,6 +206,17 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
   for (int r = 0; r < repeats; ++r) {
     Scene s = start;
     contacts = pairs = 0;
+    StepPipeline pipeline;  // anew each segment: the fluid's profile too starts afresh
+    pipeline.add(std::make_unique<ContactForces>(contact));
+    if (viscosity > 0.0) {  // the campaigns' fluid: a profile every 200 steps, memory 10^4
+      FluidParams fluid;
+      fluid.viscosity = viscosity;
+      fluid.profile_every = 200;
+      fluid.profile_memory = 10000;
+      DragParams drag;
+      drag.viscosity = viscosity;
+      pipeline.fluid = make_fluid_coupling(fluid, drag, s);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) {
       advance(s, pipeline);
@@ -221,12 +231,13 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
         for (double q : *v) hash = (hash ^ std::bit_cast<std::uint64_t>(q)) * 1099511628211ull;
   }
   std::printf("replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
-              "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f steps=%ld "
+              "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f "
+              "viscosity=%g steps=%ld "
               "repeats=%d strain=%.3f state_hash=%016llx\n",
               path.c_str(), start.particles.size(), *std::min_element(ns.begin(), ns.end()),
               median(ns), 2.0 * static_cast<double>(contacts) / (static_cast<double>(steps) * np),
               static_cast<double>(pairs) / (static_cast<double>(steps) * np), builds,
-              start.neighbours.skin(), steps, repeats, start.strain, static_cast<unsigned long long>(hash));
+              start.neighbours.skin(), viscosity, steps, repeats, start.strain, static_cast<unsigned long long>(hash));
 }
 
 int main(int argc, char** argv) {
@@ -235,7 +246,8 @@ int main(int argc, char** argv) {
   long particle_steps = 40'000'000;  // per timed run
   double tile_strain = 0.5;
   std::string replay_path;
-  double skin = 0.0;  // 0: the cell's own (0.15)
+  double skin = 0.0;       // 0: the cell's own (0.15)
+  double viscosity = 0.0;  // 0: dry
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg.rfind("--sizes=", 0) == 0) {
@@ -248,6 +260,8 @@ int main(int argc, char** argv) {
       runs = std::atoi(arg.c_str() + 7);
     } else if (arg.rfind("--particle-steps=", 0) == 0) {
       particle_steps = static_cast<long>(std::strtod(arg.c_str() + 17, nullptr));  // 4e7 too
+    } else if (arg.rfind("--viscosity=", 0) == 0) {
+      viscosity = std::atof(arg.c_str() + 12);
     } else if (arg.rfind("--skin=", 0) == 0) {
       skin = std::atof(arg.c_str() + 7);
     } else if (arg.rfind("--replay=", 0) == 0) {
@@ -258,12 +272,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: densus_bench [--sizes=1000,4000,16000,64000] [--threaded-sizes=64000] "
                    "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5] "
-                   "[--replay=FILE [--skin=0.15]]\n"
+                   "[--replay=FILE [--skin=0.15] [--viscosity=0]]\n"
                    "  every size runs on 1 thread; the threaded sizes also on --threads, with a "
                    "speedup field (--threaded-sizes= for none)\n"
                    "  --replay=FILE: the N = 1000 cell from FILE (written first if absent), "
                    "--runs segments of --particle-steps each from that state (default 20 of "
-                   "1e6), --skin: the neighbour list's skin [d] from the saved state on\n");
+                   "1e6), --skin: the neighbour list's skin [d] from the saved state on, --viscosity: "
+                   "eta_f > 0 adds drag, Archimedes and the fluid profile (FILE may be a "
+                   "densus_run .state.h5)\n");
       return 2;
     }
   }
@@ -275,7 +291,8 @@ int main(int argc, char** argv) {
     const bool counted = std::any_of(argv + 1, argv + argc, [](const char* a) {
       return std::string(a).rfind("--runs=", 0) == 0;
     });
-    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20, skin);
+    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20, skin,
+           viscosity);
     return 0;
   }
   Threads serial, parallel, warm;
