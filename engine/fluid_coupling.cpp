@@ -6,6 +6,7 @@
 #include <string>
 
 #include "engine/scene.hpp"
+#include "engine/simd.hpp"
 #include "engine/units.hpp"
 
 namespace densus {
@@ -48,9 +49,7 @@ std::map<std::string, std::vector<double>> FluidCoupling::state() const {
   std::map<std::string, std::vector<double>> out;
   for (auto& [name, v] : profile_.state()) out["profile." + name] = v;
   out["phi"] = phi_;
-  std::vector<double> c;
-  for (const GrainKick& g : grain_) c.push_back(g.c);
-  out["c"] = std::move(c);
+  out["c"] = grain_.c;
   out["meta"] = {double(steps_since_refresh_), double(capped_)};
   return out;
 }
@@ -64,10 +63,10 @@ void FluidCoupling::restore(const std::map<std::string, std::vector<double>>& st
   const auto phi = state.find("phi"), c = state.find("c"), meta = state.find("meta");
   if (phi == state.end() || c == state.end() || meta == state.end() ||
       phi->second.size() != static_cast<std::size_t>(profile_.n_slabs()) ||
-      c->second.size() != grain_.size() || meta->second.size() != 2)
+      c->second.size() != grain_.c.size() || meta->second.size() != 2)
     throw std::invalid_argument("FluidCoupling::restore: state of another cell or incomplete");
   phi_ = phi->second;
-  for (std::size_t k = 0; k < grain_.size(); ++k) grain_[k].c = c->second[k];
+  grain_.c = c->second;
   steps_since_refresh_ = static_cast<int>(meta->second[0]);
   capped_ = static_cast<int>(meta->second[1]);
   h_ = -1.0;  // kick coefficients follow from the c_i at the next kick
@@ -122,71 +121,126 @@ void FluidCoupling::refresh(const Scene& s) {
   }
   grain_.resize(last_ - first_);
   for (std::size_t i = first_; i < last_; ++i)
-    grain_[i - first_].c =
+    grain_.c[i - first_] =
         drag_coefficient(drag_, 2.0 * p.radius[i], phi_[profile_.slab_of(p.y[i])]);
   h_ = -1.0;  // kick coefficients are recomputed at the next kick
   steps_since_refresh_ = 0;
 }
 
+void FluidCoupling::GrainKicks::resize(std::size_t n) {
+  for (auto* v : {&c, &k, &j_slip, &j_force, &d_slip, &d_cross, &d_force}) v->resize(n);
+}
+
+void FluidCoupling::KickRecord::resize(std::size_t n) {
+  for (auto* v : {&t, &u, &impulse, &dissipated}) v->resize(n);
+}
+
 void FluidCoupling::set_half_step(const Scene& s, double h) {
   const Particles& p = s.particles;
+  GrainKicks& g = grain_;
   for (std::size_t i = first_; i < last_; ++i) {
-    GrainKick& g = grain_[i - first_];
-    const double m = p.mass[i];
+    const std::size_t a = i - first_;
+    const double m = p.mass[i], c = g.c[a];
     // Same expression as exponential_kick(), so the velocity update is bit-identical to it.
-    g.k = h / m * relaxation_factor(g.c * h / m);
+    g.k[a] = h / m * relaxation_factor(c * h / m);
     // The ledger is linear in (slip, f) for J and quadratic for D: read its coefficients off
     // the tested kernel with unit inputs. Slip 1, f = 0: J = c h psi1, D = c h psi1(2x).
     double v = 0.0;
-    const DragKick slip = exponential_kick_ledger(g.c, m, 1.0, 0.0, h, v);
+    const DragKick slip = exponential_kick_ledger(c, m, 1.0, 0.0, h, v);
     // Slip 0, f = 1: J = -c h^2 psi2/m, D = c h^3 C/m^2.
     v = 0.0;
-    const DragKick force = exponential_kick_ledger(g.c, m, 0.0, 1.0, h, v);
-    g.j_slip = slip.impulse;
-    g.j_force = force.impulse;
-    g.d_slip = slip.dissipated;
-    g.d_force = force.dissipated;
+    const DragKick force = exponential_kick_ledger(c, m, 0.0, 1.0, h, v);
+    g.j_slip[a] = slip.impulse;
+    g.j_force[a] = force.impulse;
+    g.d_slip[a] = slip.dissipated;
+    g.d_force[a] = force.dissipated;
     // Cross term of D: c h (slip)(-f h/m) psi1^2 = -slip f (c h psi1)(h psi1/m) (drag.cpp, B).
-    g.d_cross = slip.impulse * g.k;
+    g.d_cross[a] = slip.impulse * g.k[a];
   }
   h_ = h;
 }
+
+namespace {
+/// Where the grains of a kick feel the fluid: u_f(y) as FluidProfile::velocity (linear between
+/// nodes, wall values outside the gap), from the height in slab units t (t in [0, n]; a NaN
+/// height gives t = 0, as in slab_of(), so a diverged grain cannot index out of the profile).
+struct ProfileAt {
+  const double* node_u;
+  double y_bottom, slabs_per_height, dilation_rate;
+  int n;
+  [[gnu::always_inline]] double t(double y) const {
+    const double t = (y - y_bottom) * slabs_per_height, top = n;
+    const double below = t < top ? t : top;  // std::min(t, top), as a select that vectorises
+    return t >= 0.0 ? below : 0.0;
+  }
+  [[gnu::always_inline]] int slab(double t) const { return std::min(static_cast<int>(t), n - 1); }
+  [[gnu::always_inline]] double u(double t) const {
+    const int k = slab(t);
+    const double frac = t - k;
+    return node_u[k] + frac * (node_u[k + 1] - node_u[k]);
+  }
+};
+
+/// The kick of n grains, arrays from the first bulk grain: the loop of kick_grains without its
+/// sums and deposits, so that it vectorises (engine/simd.hpp; measured at 1000 grains, I/J =
+/// 10: 33 -> 26 ns per particle-step of the whole wet step). With `Record`, each grain's height
+/// in slab units t, u_f, impulse J_x and dissipation D are stored for those.
+template <bool Record>
+DENSUS_SIMD_CLONES void drag_kick(
+    std::size_t n, const ProfileAt at, const double* __restrict y, double* __restrict vx,
+    double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
+    const double* __restrict c, const double* __restrict k, const double* __restrict j_slip,
+    const double* __restrict j_force, const double* __restrict d_slip,
+    const double* __restrict d_cross, const double* __restrict d_force, double* __restrict t_out,
+    double* __restrict u_out, double* __restrict impulse_out,
+    double* __restrict dissipated_out) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = at.t(y[i]);
+    const double u = at.u(t);
+    // Slip; the fluid has u_y = 0 (or the affine dilation, see set_follow_dilation).
+    const double sx = u - vx[i], sy = at.dilation_rate * (y[i] - at.y_bottom) - vy[i];
+    const double f_x = fx[i], f_y = fy[i];
+    if constexpr (Record) {
+      t_out[i] = t;
+      u_out[i] = u;
+      impulse_out[i] = sx * j_slip[i] + f_x * j_force[i];
+      dissipated_out[i] = sx * (sx * d_slip[i] - f_x * d_cross[i]) + f_x * f_x * d_force[i] +
+                          sy * (sy * d_slip[i] - f_y * d_cross[i]) + f_y * f_y * d_force[i];
+    }
+    vx[i] += (f_x + c[i] * sx) * k[i];
+    vy[i] += (f_y + c[i] * sy) * k[i];
+  }
+}
+}  // namespace
 
 template <bool Record>
 void FluidCoupling::kick_grains(Scene& s) {
   Particles& p = s.particles;
   const Forces& f = s.forces;
-  const double inv_dt = 1.0 / s.dt;
-  const int n = profile_.n_slabs();
-  double dissipated = 0.0, work = 0.0, impulse = 0.0;
-  for (std::size_t i = first_; i < last_; ++i) {
-    const GrainKick& g = grain_[i - first_];
-    // u_f(y_i) as FluidProfile::velocity (linear between nodes, wall values outside the gap),
-    // and the slab of y_i as FluidProfile::slab_of, from one position in slab units.
-    // (A NaN height goes to slab 0, as in slab_of(), so a diverged grain cannot index out of
-    // the profile.)
-    double t = (p.y[i] - y_bottom_) * slabs_per_height_;
-    t = t >= 0.0 ? std::min(t, double(n)) : 0.0;
-    const int slab = std::min(static_cast<int>(t), n - 1);
-    const double frac = t - slab;
-    const double u = node_u_[slab] + frac * (node_u_[slab + 1] - node_u_[slab]);
-    // Slip; the fluid has u_y = 0 (or the affine dilation, see set_follow_dilation).
-    const double sx = u - p.vx[i], sy = dilation_rate_ * (p.y[i] - y_bottom_) - p.vy[i];
-    const double fx = f.fx[i], fy = f.fy[i];
-    if constexpr (Record) {
-      const double jx = sx * g.j_slip + fx * g.j_force;
-      dissipated += sx * (sx * g.d_slip - fx * g.d_cross) + fx * fx * g.d_force +
-                    sy * (sy * g.d_slip - fy * g.d_cross) + fy * fy * g.d_force;
+  const std::size_t n = last_ - first_, b = first_;
+  const GrainKicks& g = grain_;
+  const ProfileAt at{node_u_.data(), y_bottom_, slabs_per_height_, dilation_rate_,
+                     profile_.n_slabs()};
+  KickRecord& r = record_;
+  if (Record) r.resize(n);
+  drag_kick<Record>(n, at, p.y.data() + b, p.vx.data() + b, p.vy.data() + b, f.fx.data() + b,
+                    f.fy.data() + b, g.c.data(), g.k.data(), g.j_slip.data(), g.j_force.data(),
+                    g.d_slip.data(), g.d_cross.data(), g.d_force.data(), r.t.data(),
+                    r.u.data(), r.impulse.data(), r.dissipated.data());
+  if constexpr (Record) {
+    // The sums and deposits in grain order, as one loop would add them.
+    const double inv_dt = 1.0 / s.dt;
+    double dissipated = 0.0, work = 0.0, impulse = 0.0;
+    for (std::size_t a = 0; a < n; ++a) {
+      const double jx = r.impulse[a], u = r.u[a];
+      dissipated += r.dissipated[a];
       impulse += jx;
       work += u * jx;
       // The step's mean force J/dt at the grain's height, with its share of d(J/dt)/du: two
       // recorded half kicks per step, each c h/dt = c/2 for the slow response (see the header).
-      profile_.deposit_at(slab, frac, jx * inv_dt, 0.5 * g.c, u);
+      const int slab = at.slab(r.t[a]);
+      profile_.deposit_at(slab, r.t[a] - slab, jx * inv_dt, 0.5 * g.c[a], u);
     }
-    p.vx[i] += (fx + g.c * sx) * g.k;
-    p.vy[i] += (fy + g.c * sy) * g.k;
-  }
-  if constexpr (Record) {
     sum_dissipated_ += dissipated;
     sum_work_ += work;
     sum_impulse_ += impulse;
@@ -218,7 +272,7 @@ double FluidCoupling::wall_power(const Scene& s) const {
 
 double FluidCoupling::profile_gain() const {
   double sum_c = 0.0;
-  for (const GrainKick& g : grain_) sum_c += g.c;
+  for (double c : grain_.c) sum_c += c;
   const double h = profile_.gap();
   return sum_c / (drag_.viscosity * lx_ * h) * (h / pi) * (h / pi);
 }

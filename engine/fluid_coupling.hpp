@@ -161,14 +161,20 @@ class FluidCoupling {
   /// Slabs capped at max_volume_fraction at the last refresh.
   int capped_slabs() const { return capped_; }
   /// c of bulk grain i (particle index), from the last refresh.
-  double drag_coefficient_of(std::size_t i) const { return grain_[i - first_].c; }
+  double drag_coefficient_of(std::size_t i) const { return grain_.c[i - first_]; }
 
  private:
   /// Per-grain coefficients of one half kick of length h_ (see the ledger above): with slip
   /// s = u - v and other force f,  v += (f + c s) k,  J = s j_slip + f j_force,
   /// D = s (s d_slip - f d_cross) + f^2 d_force.
-  struct GrainKick {
-    double c, k, j_slip, j_force, d_slip, d_cross, d_force;
+  struct GrainKicks {  // by grain, from first_ (structure of arrays: the kick vectorises)
+    std::vector<double> c, k, j_slip, j_force, d_slip, d_cross, d_force;
+    void resize(std::size_t n);
+  };
+  /// What a recorded kick leaves per grain for the ledger and the deposits (kick_grains).
+  struct KickRecord {
+    std::vector<double> t, u, impulse, dissipated;
+    void resize(std::size_t n);
   };
   /// Recomputes every grain's kick coefficients from its c for a half kick of h.
   void set_half_step(const Scene& s, double h);
@@ -182,7 +188,8 @@ class FluidCoupling {
   double lx_;
   std::size_t first_, last_;  ///< bulk range [first_, last_) the coefficients belong to
   std::vector<double> phi_;
-  std::vector<GrainKick> grain_;
+  GrainKicks grain_;
+  KickRecord record_;  ///< scratch of a recorded kick
   std::vector<double> node_u_;  ///< u_f at the profile's nodes, from cache_profile()
   double y_bottom_ = 0.0, slabs_per_height_ = 0.0;
   bool follow_dilation_ = false;
