@@ -55,7 +55,7 @@ const std::map<std::string, std::string>& BandObserver::docs() {
       {"pressure", "P^p = sigma_yy of the band, kinetic + contact (+ extra pair terms) [P]"},
       {"shear_stress", "tau^p = -sigma_xy of the band (> 0 under the imposed shear) [P]"},
       {"sigma_xx", "sigma_xx of the band, compression positive [P]"},
-      {"mu", "tau^p / P^p, per sample [1]"},
+      {"mu", "tau^p / P^p, per sample (0 when P^p <= 0) [1]"},
       {"shear_rate", "gamma_dot, slope of the mass-weighted line fit of v_x(y) in the band "
                      "[sqrt(P/rho)/d]"},
       {"inertial_number", "I = gamma_dot d sqrt(rho / P^p), signed with gamma_dot [1]"},
@@ -174,11 +174,17 @@ void BandObserver::sample(const Scene& s, const PairForces& contacts,
     parts.emplace_back(std::string(term.name), part);
   }
   const double pressure = total.yy, shear_stress = -total.xy;
-  if (!(pressure > 0.0)) {
+  // An instantaneous P^p <= 0 is a real sample when the band holds few contacts and the
+  // dashpots pull (f_n = kn delta - beta_n v_n < 0 at the end of a collision; measured at
+  // I ~ 0.3, 200 grains: 4-19 samples in 60000 at e = 0.5, 79-163 at e = 0.1). So it is kept:
+  // phi, P, tau and gamma_dot enter the summary as ratios of means. Only its own ratios (mu,
+  // I, J), undefined, are written as 0; the pressure series shows which samples they are.
+  if (!std::isfinite(pressure)) {
     std::ostringstream m;
-    m << "the band's confining stress P^p = " << pressure << " is not positive: I undefined";
+    m << "the band's confining stress P^p = " << pressure << " is not finite";
     refuse(s, m.str());
   }
+  const bool ratios_defined = pressure > 0.0;
 
   // Contacts per bulk grain of the band, sliding share of the contacts in the band.
   std::size_t ends = 0, touching = 0, sliding = 0;
@@ -194,8 +200,9 @@ void BandObserver::sample(const Scene& s, const PairForces& contacts,
   }
 
   const double gamma_dot = flow.slope;
-  const double inertial = gamma_dot * diameter * std::sqrt(density / pressure);
-  const double viscous = params_.viscosity * gamma_dot / pressure;
+  const double inertial =
+      ratios_defined ? gamma_dot * diameter * std::sqrt(density / pressure) : 0.0;
+  const double viscous = ratios_defined ? params_.viscosity * gamma_dot / pressure : 0.0;
   auto put = [this](const std::string& name, double v) { series[name].push_back(v); };
   sample_profiles(s, contacts, extra);  // first: it reads the sample index from size()
   put("time", s.time);
@@ -205,7 +212,7 @@ void BandObserver::sample(const Scene& s, const PairForces& contacts,
   put("pressure", pressure);
   put("shear_stress", shear_stress);
   put("sigma_xx", total.xx);
-  put("mu", shear_stress / pressure);
+  put("mu", ratios_defined ? shear_stress / pressure : 0.0);
   put("shear_rate", gamma_dot);
   put("inertial_number", inertial);
   put("viscous_number", viscous);

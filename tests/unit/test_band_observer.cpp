@@ -235,6 +235,31 @@ TEST(BandStress, PairVirialWithSegmentSharesAndContactCounts) {
   EXPECT_NEAR(prof.at("y")[10], 10.5, 1e-14);
 }
 
+TEST(BandStress, APullingBandIsSampledWithItsRatiosZero) {
+  // Two grains at rest in the band whose dashpot pulls them together at the end of a
+  // collision (f_n = kn delta - beta_n v_n < 0): P^p < 0, as a band of few contacts shows at
+  // high I with e <= 0.5. The sample is kept (P, tau enter the ratios of means); mu, I and J,
+  // undefined for it, are 0. A non-finite pressure still stops the run.
+  Scene s = empty_cell(10.0, 30.0);
+  add_bulk(s, 2.0, 10.0, 1.0);
+  add_bulk(s, 2.0, 10.95, 1.0);
+  PairForces pf;
+  pf.i = {1};
+  pf.j = {0};
+  pf.fx = {0.1};
+  pf.fy = {-2.0};  // on the upper grain, towards the lower one: attractive
+  pf.sliding = {false};
+  BandObserver band;
+  ASSERT_NO_THROW(band.sample(s, pf));
+  EXPECT_LT(last(band, "pressure"), 0.0);
+  EXPECT_NEAR(last(band, "pressure"), -2.0 * 0.95 / 200.0, 1e-15);
+  EXPECT_EQ(last(band, "mu"), 0.0);
+  EXPECT_EQ(last(band, "inertial_number"), 0.0);
+  EXPECT_EQ(last(band, "viscous_number"), 0.0);
+  pf.fy = {std::nan("")};
+  EXPECT_THROW(band.sample(s, pf), std::runtime_error);
+}
+
 TEST(BandStress, ExtraPairTermAddsItsOwnPart) {
   Scene s = empty_cell(10.0, 30.0);
   add_bulk(s, 2.0, 10.0, 1.0);
