@@ -264,7 +264,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
   } else {  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
     dry_open_step(s, dt, threads);
   }
-  s.walls.place_grains(p, s.box);
+  s.walls.place_grains(p, s.box, threads);
   if (s.neighbours.needs_rebuild(p, s.box, threads)) {
     if (!fluid && !pipeline.lubrication && s.neighbours.sort_due(bulk_count(s)))
       sort_bulk_grains(s);
@@ -284,7 +284,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
     dry_kick_from(p, s.forces, 0.5 * dt, half, threads);
     s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);
   }
-  s.walls.place_grains(p, s.box);
+  s.walls.place_grains(p, s.box, threads);
   if (fluid) {
     fluid->end_step(s);
     pipeline.drag_power = fluid->drag_power();

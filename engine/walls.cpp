@@ -10,12 +10,15 @@ void Walls::impose_shear_velocity() {
   top.vx = 0.5 * v;
 }
 
-void Walls::place_grains(Particles& p, const Box& box) const {
+void Walls::place_grains(Particles& p, const Box& box, int threads) const {
   for (const WallBody* w : {&bottom, &top}) {
     // The body's shift grows without bound (V t); fold it into [0, L_x) first so that
     // offset + shift stays in [0, 2 L_x), where fold_x is exact.
     const double shift = w->x - box.lx * std::floor(w->x / box.lx);
-    for (std::size_t k = 0; k < w->grains.size(); ++k) {
+    const std::size_t n = w->grains.size();
+    // Threads write disjoint grains: the same result with any count.
+#pragma omp parallel for num_threads(threads) schedule(static) if (threads > 1)
+    for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t i = w->grains[k];
       p.x[i] = box.fold_x(w->x_offset[k] + shift);
       p.y[i] = w->y_offset[k] + w->y;

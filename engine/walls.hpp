@@ -38,8 +38,9 @@ struct Walls {
   double gap() const { return top.y - bottom.y; }
   /// Imposed x-velocities from the current gap.
   void impose_shear_velocity();
-  /// Moves and sets the velocity of every wall grain from its body.
-  void place_grains(Particles& p, const Box& box) const;
+  /// Moves and sets the velocity of every wall grain from its body (on `threads` threads: at
+  /// N = 68352 this serial loop was ~8 % of a two-thread step, which the other thread waited on).
+  void place_grains(Particles& p, const Box& box, int threads = 1) const;
   /// Sums the forces on each wall's grains into the bodies.
   void collect_forces(const Forces& f);
   /// Top wall y-acceleration under the imposed pressure.
