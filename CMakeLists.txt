@@ -17,7 +17,8 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction: the kernels compiled for AVX2/AVX-512 besides the baseline
 # (engine/contact_forces.cpp) then compute the same bits as the baseline. sqrt without errno, so
 # that it vectorises (the results are the same).
-add_compile_options(-ffp-contract=off -fno-math-errno)
+set(DENSUS_FP_OPTIONS -ffp-contract=off -fno-math-errno)
+add_compile_options(${DENSUS_FP_OPTIONS})
 # GCC 12 reports false -Wrestrict warnings inside std::string's operator+ (GCC PR 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
@@ -36,7 +37,8 @@ execute_process(COMMAND git describe --always --dirty --tags
 if(NOT DENSUS_GIT_VERSION)
   set(DENSUS_GIT_VERSION "unknown")
 endif()
-set(DENSUS_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}")
+string(JOIN " " DENSUS_FP_TEXT ${DENSUS_FP_OPTIONS})
+set(DENSUS_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${DENSUS_FP_TEXT}")
 
 enable_testing()
 add_subdirectory(engine)

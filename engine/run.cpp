@@ -14,6 +14,7 @@
 #include "engine/observers/band_observer.hpp"
 #include "engine/observers/steady_state.hpp"
 #include "engine/preparation.hpp"
+#include "engine/version.hpp"
 
 namespace densus {
 
@@ -73,8 +74,8 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
   make_parent_dir(p.output);
   H5Writer h5(p.output);
   h5.attr("/", "schema_version", schema_version);
-  h5.attr("/", "git_version", std::string(DENSUS_GIT_VERSION));
-  h5.attr("/", "build_flags", std::string(DENSUS_BUILD_FLAGS));
+  h5.attr("/", "git_version", std::string(git_version()));
+  h5.attr("/", "build_flags", std::string(build_flags()));
   h5.attr("/", "campaign_text", campaign_text);
   h5.attr("/", "complete", std::int64_t{r.status == "converged" || r.status == "strain_cap"});
   h5.attr("/", "started_from", r.started_from);

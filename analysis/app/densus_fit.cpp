@@ -31,16 +31,13 @@
 #include "analysis/mu_of_phi_fit.hpp"
 #include "analysis/results_tables.hpp"
 #include "analysis/table.hpp"
+#include "engine/version.hpp"
 
 namespace da = densus::analysis;
 
 namespace {
 
-#ifdef DENSUS_GIT_VERSION
-const char* const version = DENSUS_GIT_VERSION;
-#else
-const char* const version = "unknown";
-#endif
+const char* const version = densus::git_version();
 
 const char* const usage =
     "usage: densus_fit --points FILE --out DIR [options]\n"
