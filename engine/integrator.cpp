@@ -73,13 +73,15 @@ void for_chunks(std::size_t n, int chunks, const Body& body) {
 // vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
 // vectors' data pointers would otherwise be reloaded after every store).
 /// v += f inv h
-DENSUS_SIMD_CLONES void kick(std::size_t n, double h, double* __restrict v, const double* __restrict f,
+DENSUS_SIMD_CLONES
+void kick(std::size_t n, double h, double* __restrict v, const double* __restrict f,
           const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) v[i] += f[i] * inv[i] * h;
 }
 /// v = saved + f inv h: the closing kick from the saved half step (the same arithmetic as
 /// restoring v = saved, then v += f inv h).
-DENSUS_SIMD_CLONES void kick_from(std::size_t n, double h, double* __restrict v, const double* __restrict saved,
+DENSUS_SIMD_CLONES
+void kick_from(std::size_t n, double h, double* __restrict v, const double* __restrict saved,
                const double* __restrict f, const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) v[i] = saved[i] + f[i] * inv[i] * h;
 }
@@ -89,7 +91,8 @@ DENSUS_SIMD_CLONES void kick_from(std::size_t n, double h, double* __restrict v,
 //   dv = f inv h;  saved = v + dv (half step);  q += saved dt;  v = saved + dv (predicted);
 //   f = 0, since the predictor is the last reader of F(t) (the forces are recomputed next).
 /// x component: the drift folds x into [0, lx) as drift_x does.
-DENSUS_SIMD_CLONES void open_x(std::size_t n, double h, double dt, double lx, double* __restrict x,
+DENSUS_SIMD_CLONES
+void open_x(std::size_t n, double h, double dt, double lx, double* __restrict x,
             double* __restrict v, double* __restrict saved, double* __restrict f,
             const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -106,7 +109,8 @@ DENSUS_SIMD_CLONES void open_x(std::size_t n, double h, double dt, double lx, do
   }
 }
 /// y component.
-DENSUS_SIMD_CLONES void open_y(std::size_t n, double h, double dt, double* __restrict y, double* __restrict v,
+DENSUS_SIMD_CLONES
+void open_y(std::size_t n, double h, double dt, double* __restrict y, double* __restrict v,
             double* __restrict saved, double* __restrict f, const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) {
     const double dv = f[i] * inv[i] * h;
@@ -118,7 +122,8 @@ DENSUS_SIMD_CLONES void open_y(std::size_t n, double h, double dt, double* __res
   }
 }
 /// Rotation: kicks only (the orientation is not tracked).
-DENSUS_SIMD_CLONES void open_rotation(std::size_t n, double h, double* __restrict w, double* __restrict saved,
+DENSUS_SIMD_CLONES
+void open_rotation(std::size_t n, double h, double* __restrict w, double* __restrict saved,
                    double* __restrict torque, const double* __restrict inv) {
   for (std::size_t i = 0; i < n; ++i) {
     const double dw = torque[i] * inv[i] * h;
@@ -180,7 +185,8 @@ void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half
 
 /// x = fold(x + v dt) over n grains: Box::fold_x written as a select of the shift, so that GCC
 /// vectorises it (x - lx, x - (-lx) = x + lx or x - 0 = x: the same bits as fold_x).
-DENSUS_SIMD_CLONES void drift_x(std::size_t n, double dt, double lx, double* __restrict x,
+DENSUS_SIMD_CLONES
+void drift_x(std::size_t n, double dt, double lx, double* __restrict x,
              const double* __restrict v) {
   for (std::size_t i = 0; i < n; ++i) {
     const double xn = x[i] + v[i] * dt;
@@ -191,7 +197,8 @@ DENSUS_SIMD_CLONES void drift_x(std::size_t n, double dt, double lx, double* __r
   }
 }
 /// y += v dt over n grains.
-DENSUS_SIMD_CLONES void drift_y(std::size_t n, double dt, double* __restrict y, const double* __restrict v) {
+DENSUS_SIMD_CLONES
+void drift_y(std::size_t n, double dt, double* __restrict y, const double* __restrict v) {
   for (std::size_t i = 0; i < n; ++i) y[i] += v[i] * dt;
 }
 

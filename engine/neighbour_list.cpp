@@ -17,7 +17,8 @@ bool listable(const Particles& p, std::size_t i, std::size_t j) {
 /// Almost always false: a branch-free scan that GCC vectorises (__restrict pointers,
 /// Box::wrap_dx as a select of the shift, the tests summed as 0/1 in a double: GCC vectorises
 /// neither an OR nor a max of doubles here), with an exit only between blocks.
-DENSUS_SIMD_CLONES bool moved_beyond(std::size_t begin, std::size_t end, double limit2, double lx,
+DENSUS_SIMD_CLONES
+bool moved_beyond(std::size_t begin, std::size_t end, double limit2, double lx,
                   const double* __restrict x, const double* __restrict y,
                   const double* __restrict x0, const double* __restrict y0) {
   const double half = 0.5 * lx;
