@@ -8,6 +8,7 @@
 #include "engine/preparation.hpp"
 #include "engine/rng.hpp"
 #include "tests/support/free_grains.hpp"
+#include "tests/support/momentum_balance.hpp"
 
 using namespace densus;
 
@@ -95,22 +96,7 @@ TEST(Integrator, SecondOrderInTimeStep) {
 }
 
 TEST(Integrator, NewtonThirdLawAndMomentumBalance) {
-  LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
-  Scene s = scenes::free_grains(200.0);
-  Rng rng(9);
-  // A cluster of overlapping grains away from the periodic seam, with random motion.
-  scenes::add_random_grains(s, rng, 300, 80, 100, 0, 20);
-  s.dt = 1e-4;
-  StepPipeline pipeline = scenes::contacts_only(c);
-  scenes::finish(s, pipeline);
-  for (int step = 0; step < 50; ++step) {
-    advance(s, pipeline);
-    const scenes::NetForce net = scenes::net_force(s);
-    ASSERT_GT(net.scale, 0.0);
-    EXPECT_LT(std::abs(net.fx), 1e-12 * net.scale);
-    EXPECT_LT(std::abs(net.fy), 1e-12 * net.scale);
-    EXPECT_LT(std::abs(net.lz), 1e-12 * net.scale * 100.0);  // arms up to ~100
-  }
+  scenes::expect_newton_third_law(Threads{});  // one thread: the serial step
 }
 
 TEST(Integrator, SpatialSortKeepsThePhysics) {

@@ -17,6 +17,7 @@
 #include "engine/preparation.hpp"
 #include "engine/rng.hpp"
 #include "tests/support/free_grains.hpp"
+#include "tests/support/momentum_balance.hpp"
 #include "tests/support/shear_cell.hpp"
 
 using namespace densus;
@@ -205,24 +206,9 @@ TEST(Threads, EnergyLedgerOfAShearedCellStillCloses) {
 }
 
 TEST(Threads, NewtonThirdLawAndMomentumBalance) {
-  // tests/unit/test_integrator.cpp's cluster on 2 threads: the summed forces and torques
-  // vanish to round-off, the buffers' sums included.
-  LudingParams c = luding_from_restitution(1e4, 0.5, 0.4);
-  Scene s = scenes::free_grains(200.0);
-  Rng rng(9);
-  scenes::add_random_grains(s, rng, 300, 80, 100, 0, 20);
-  s.dt = 1e-4;
-  StepPipeline pipeline = scenes::contacts_only(c);
-  pipeline.set_threads(threads(2));
-  scenes::finish(s, pipeline);
-  for (int step = 0; step < 50; ++step) {
-    advance(s, pipeline);
-    const scenes::NetForce net = scenes::net_force(s);
-    ASSERT_GT(net.scale, 0.0);
-    EXPECT_LT(std::abs(net.fx), 1e-12 * net.scale);
-    EXPECT_LT(std::abs(net.fy), 1e-12 * net.scale);
-    EXPECT_LT(std::abs(net.lz), 1e-12 * net.scale * 100.0);  // arms up to ~100
-  }
+  // test_integrator.cpp's cluster on 2 threads: the summed forces and torques vanish to
+  // round-off, the buffers' sums included.
+  scenes::expect_newton_third_law(threads(2));
 }
 
 TEST(Threads, RunParameterDefaultsToOneAndIsChecked) {
