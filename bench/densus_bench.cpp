@@ -31,6 +31,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -182,11 +183,12 @@ struct Timing {
 }  // namespace
 
 /// --replay=FILE: the steady N = 1000 cell read from FILE (prepared and written there first if
-/// FILE does not exist), then `repeats` timed segments of `steps` steps, each from that same
-/// state (`particle_steps` / N steps). Every segment does the same work, so the fastest is the cost without the machine's
-/// noise (other jobs only add time), and two builds compare on one state, which the default
-/// mode cannot give them (each build prepares its own, and the cost follows z). state_hash
-/// (of the grains after the first segment) tells whether two builds step the same bits.
+/// FILE does not exist), then `repeats` timed segments of particle_steps / N steps, each from
+/// that same state. Every segment does the same work, so the fastest is the cost without the
+/// machine's noise (other jobs only add time), and two builds compare on one state, which the
+/// default mode cannot give them (each build prepares its own, and the cost follows z).
+/// state_hash (of the grains after the first segment) tells whether two builds step the same
+/// bits.
 void replay(const std::string& path, const LudingParams& contact, long particle_steps,
             int repeats, double skin, double viscosity) {
   Scene start;
@@ -237,13 +239,16 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
               path.c_str(), start.particles.size(), *std::min_element(ns.begin(), ns.end()),
               median(ns), 2.0 * static_cast<double>(contacts) / (static_cast<double>(steps) * np),
               static_cast<double>(pairs) / (static_cast<double>(steps) * np), builds,
-              start.neighbours.skin(), viscosity, steps, repeats, start.strain, static_cast<unsigned long long>(hash));
+              start.neighbours.skin(), viscosity, steps, repeats, start.strain,
+              static_cast<unsigned long long>(hash));
 }
 
 int main(int argc, char** argv) {
   std::vector<std::size_t> sizes = {1000, 4000, 16000, 64000}, threaded = {64000};
-  int runs = 3, threads = 2;
-  long particle_steps = 40'000'000;  // per timed run
+  int threads = 2;
+  // Per timed run or segment; the defaults differ by mode (below).
+  std::optional<int> runs_given;
+  std::optional<long> particle_steps_given;
   double tile_strain = 0.5;
   std::string replay_path;
   double skin = 0.0;       // 0: the cell's own (0.15)
@@ -257,9 +262,9 @@ int main(int argc, char** argv) {
     } else if (arg.rfind("--threads=", 0) == 0) {
       threads = std::atoi(arg.c_str() + 10);
     } else if (arg.rfind("--runs=", 0) == 0) {
-      runs = std::atoi(arg.c_str() + 7);
+      runs_given = std::atoi(arg.c_str() + 7);
     } else if (arg.rfind("--particle-steps=", 0) == 0) {
-      particle_steps = static_cast<long>(std::strtod(arg.c_str() + 17, nullptr));  // 4e7 too
+      particle_steps_given = static_cast<long>(std::strtod(arg.c_str() + 17, nullptr));  // 4e7
     } else if (arg.rfind("--viscosity=", 0) == 0) {
       viscosity = std::atof(arg.c_str() + 12);
     } else if (arg.rfind("--skin=", 0) == 0) {
@@ -277,24 +282,20 @@ int main(int argc, char** argv) {
                    "speedup field (--threaded-sizes= for none)\n"
                    "  --replay=FILE: the N = 1000 cell from FILE (written first if absent), "
                    "--runs segments of --particle-steps each from that state (default 20 of "
-                   "1e6), --skin: the neighbour list's skin [d] from the saved state on, --viscosity: "
-                   "eta_f > 0 adds drag, Archimedes and the fluid profile (FILE may be a "
-                   "densus_run .state.h5)\n");
+                   "1e6), --skin: the neighbour list's skin [d] from the saved state on, "
+                   "--viscosity: eta_f > 0 adds drag, Archimedes and the fluid profile (FILE "
+                   "may be a densus_run .state.h5)\n");
       return 2;
     }
   }
   const LudingParams contact = luding_from_restitution(1e4, 0.9, 0.4);
   if (!replay_path.empty()) {
-    const bool given = std::any_of(argv + 1, argv + argc, [](const char* a) {
-      return std::string(a).rfind("--particle-steps=", 0) == 0;
-    });
-    const bool counted = std::any_of(argv + 1, argv + argc, [](const char* a) {
-      return std::string(a).rfind("--runs=", 0) == 0;
-    });
-    replay(replay_path, contact, given ? particle_steps : 1'000'000, counted ? runs : 20, skin,
-           viscosity);
+    replay(replay_path, contact, particle_steps_given.value_or(1'000'000),
+           runs_given.value_or(20), skin, viscosity);
     return 0;
   }
+  const int runs = runs_given.value_or(3);
+  const long particle_steps = particle_steps_given.value_or(40'000'000);
   Threads serial, parallel, warm;
   parallel.count = threads;
   parallel.min_particles = 0;  // the bench measures where threads pay, so never falls back
