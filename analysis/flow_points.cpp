@@ -38,6 +38,11 @@ FlowPoints read_flow_points(const std::string& path) {
     p.pressure = table.numeric_column("pressure");
     p.wall_pressure = table.numeric_column("wall_pressure");
   }
+  if (table.has_column("inertial_number")) {
+    p.imposed_I = table.numeric_column("inertial_number");
+    require_positive(p.imposed_I, "inertial_number");
+  }
+  if (table.has_column("n_grains")) p.n_grains = table.numeric_column("n_grains");
   return p;
 }
 
@@ -65,9 +70,97 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
     v.resize(k);
   };
   for (auto* v : {&p.I_over_J, &p.I, &p.J, &p.phi, &p.phi_err, &p.mu, &p.mu_err, &p.pressure,
-                  &p.wall_pressure})
+                  &p.wall_pressure, &p.imposed_I, &p.n_grains})
     filter(*v);
   filter(p.line);
+  return messages;
+}
+
+namespace {
+
+struct MeanAndError {
+  double mean, error, block, scatter;
+};
+
+/// Mean of values[rows], error max(block, scatter) (see merge_replicates).
+MeanAndError replicate_mean(const std::vector<double>& values, const std::vector<double>& errors,
+                            const std::vector<std::size_t>& rows) {
+  const double n = static_cast<double>(rows.size());
+  double sum = 0.0, sum_err2 = 0.0;
+  for (std::size_t r : rows) {
+    sum += values[r];
+    sum_err2 += errors[r] * errors[r];
+  }
+  const double mean = sum / n;
+  double ss = 0.0;
+  for (std::size_t r : rows) ss += (values[r] - mean) * (values[r] - mean);
+  const double block = std::sqrt(sum_err2) / n;
+  const double scatter = std::sqrt(ss / (n - 1.0) / n);
+  return {mean, std::max(block, scatter), block, scatter};
+}
+
+}  // namespace
+
+std::vector<std::string> merge_replicates(FlowPoints& p) {
+  std::vector<std::string> messages;
+  if (p.imposed_I.size() != p.size()) return messages;
+  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); };
+  const bool sized = p.n_grains.size() == p.size();
+  std::vector<std::vector<std::size_t>> groups;  // in order of first appearance
+  for (std::size_t r = 0; r < p.size(); ++r) {
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& rows) {
+      const std::size_t q = rows[0];
+      return same(p.I_over_J[q], p.I_over_J[r]) && same(p.imposed_I[q], p.imposed_I[r]) &&
+             (!sized || same(p.n_grains[q], p.n_grains[r]));
+    });
+    if (g == groups.end())
+      groups.push_back({r});
+    else
+      g->push_back(r);
+  }
+  if (groups.size() == p.size()) return messages;
+
+  FlowPoints merged;
+  merged.source = p.source;
+  auto mean_of = [](const std::vector<double>& v, const std::vector<std::size_t>& rows) {
+    double sum = 0.0;
+    for (std::size_t r : rows) sum += v[r];
+    return sum / static_cast<double>(rows.size());
+  };
+  const bool balance = p.pressure.size() == p.size() && p.wall_pressure.size() == p.size();
+  for (const auto& rows : groups) {
+    const MeanAndError phi = replicate_mean(p.phi, p.phi_err, rows);
+    const MeanAndError mu = replicate_mean(p.mu, p.mu_err, rows);
+    merged.I_over_J.push_back(p.I_over_J[rows[0]]);
+    merged.imposed_I.push_back(p.imposed_I[rows[0]]);
+    if (sized) merged.n_grains.push_back(p.n_grains[rows[0]]);
+    merged.I.push_back(mean_of(p.I, rows));
+    merged.J.push_back(mean_of(p.J, rows));
+    merged.phi.push_back(phi.mean);
+    merged.phi_err.push_back(phi.error);
+    merged.mu.push_back(mu.mean);
+    merged.mu_err.push_back(mu.error);
+    if (balance) {
+      merged.pressure.push_back(mean_of(p.pressure, rows));
+      merged.wall_pressure.push_back(mean_of(p.wall_pressure, rows));
+    }
+    if (p.line.size() == p.size()) merged.line.push_back(p.line[rows[0]]);
+    if (rows.size() < 2) continue;
+    std::string lines;
+    for (std::size_t r : rows)
+      lines += (lines.empty() ? "" : ",") +
+               (p.line.size() == p.size() ? std::to_string(p.line[r]) : "row " + std::to_string(r));
+    auto err = [](const char* name, const MeanAndError& m) {
+      return std::string(name) + " " + format_number(m.mean) + " +- " + format_number(m.error) +
+             " (seed scatter " + format_number(m.scatter) + ", block " + format_number(m.block) +
+             ")";
+    };
+    messages.push_back(p.source + ":" + lines + ": " + std::to_string(rows.size()) +
+                       " replicates of I/J = " + format_number(p.I_over_J[rows[0]]) +
+                       ", imposed I = " + format_number(p.imposed_I[rows[0]]) +
+                       " merged into one point: " + err("phi", phi) + ", " + err("mu", mu));
+  }
+  p = std::move(merged);
   return messages;
 }
 

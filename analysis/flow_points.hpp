@@ -20,6 +20,10 @@ struct FlowPoints {
   /// Optional (empty when the table lacks them): the band's pressure P^p and the wall's load,
   /// and each row's line in the file, for unbalanced_points().
   std::vector<double> pressure, wall_pressure;
+  /// Optional: the imposed inertial number (densus_export --param=inertial_number) and the
+  /// number of grains, which tell the replicates of one campaign point apart from other points
+  /// (merge_replicates()).
+  std::vector<double> imposed_I, n_grains;
   std::vector<std::size_t> line;
   std::string source;  ///< the file the rows came from
 
@@ -34,6 +38,17 @@ struct FlowPoints {
 /// when the table has no pressure columns.
 std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
 inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
+
+/// Replicates: rows of one campaign point run with different seeds, i.e. equal I/J, imposed I
+/// and (when the table has it) n_grains, within a relative 1e-9. A table must not mix points
+/// that differ in another parameter only. Each group becomes one row, the plain mean of its
+/// replicates (every seed an equally valid realisation), with the standard error
+///     max(block, scatter),  block = sqrt(sum err_r^2) / n,  scatter = s / sqrt(n),
+/// s the replicates' sample standard deviation. A short run's block error misses fluctuations
+/// slower than its longest blocks; the spread between seeds does not. Applies to phi and mu; I,
+/// J and the pressures are averaged. Returns one "file:lines: ..." message per merged group.
+/// No-op when the table has no imposed_I column.
+std::vector<std::string> merge_replicates(FlowPoints& points);
 
 /// Reads and checks the points table; errors name the file, line and column.
 FlowPoints read_flow_points(const std::string& path);

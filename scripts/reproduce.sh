@@ -33,7 +33,7 @@ results_of() {  # campaign -> result paths, one per point
 }
 
 echo "== tables"
-"$bin/densus_export" $(results_of fig2_fig3) > "$tables/points.tsv"
+"$bin/densus_export" --param=inertial_number $(results_of fig2_fig3) > "$tables/points.tsv"
 "$bin/densus_export" $(results_of fig2_inset) > "$tables/points_mu0.tsv"
 "$bin/densus_export" $(results_of fig1) > "$tables/points_fig1.tsv"
 

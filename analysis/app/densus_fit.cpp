@@ -41,7 +41,9 @@ const char* const version = densus::git_version();
 
 const char* const usage =
     "usage: densus_fit --points FILE --out DIR [options]\n"
-    "  --points FILE            points table (columns I_over_J I J phi phi_err mu mu_err)\n"
+    "  --points FILE            points table (columns I_over_J I J phi phi_err mu mu_err;\n"
+    "                           with an inertial_number column, the imposed I, the replicate\n"
+    "                           seeds of a point are merged into one: flow_points.hpp)\n"
     "  --out DIR                output directory (created if missing)\n"
     "  --dissipation FILE       table of dissipation fractions (columns I J NAME NAME_err)\n"
     "  --fraction NAME          a fraction column to fit (repeatable; needs --dissipation)\n"
@@ -200,6 +202,10 @@ int run(const Options& o) {
   std::vector<std::string> notes = {std::string("densus_fit ") + version + " from " + o.points};
   da::FlowPoints points = da::read_flow_points(o.points);
   for (const std::string& m : da::unbalanced_points(points, o.max_imbalance, o.keep_unbalanced)) {
+    std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
+    notes.push_back(m);
+  }
+  for (const std::string& m : da::merge_replicates(points)) {
     std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
     notes.push_back(m);
   }

@@ -395,6 +395,84 @@ TEST(Table, PointsOutOfPressureBalanceAreLeftOutWithTheirLine) {
   std::filesystem::remove_all(dir);
 }
 
+// Replicates of one point merge into their mean; the error is the larger of the block and the
+// seed-scatter estimates; rows of other points (I/J, imposed I or n_grains) stay apart.
+TEST(Replicates, SeedsOfOnePointMergeIntoTheirMean) {
+  da::FlowPoints p;
+  p.source = "t.tsv";
+  auto row = [&](double IJ, double I0, double N, double phi, double err, double mu, double line) {
+    p.I_over_J.push_back(IJ);
+    p.imposed_I.push_back(I0);
+    p.n_grains.push_back(N);
+    p.I.push_back(I0 * 1.1);
+    p.J.push_back(I0 * 1.1 / IJ);
+    p.phi.push_back(phi);
+    p.phi_err.push_back(err);
+    p.mu.push_back(mu);
+    p.mu_err.push_back(0.1);  // block errors dominate mu
+    p.line.push_back(static_cast<std::size_t>(line));
+  };
+  row(10, 0.01, 200, 0.70, 0.001, 0.40, 3);
+  row(10, 0.03, 200, 0.80, 0.001, 0.50, 4);  // another I
+  row(10, 0.01, 200, 0.72, 0.001, 0.42, 5);
+  row(100, 0.01, 200, 0.90, 0.001, 0.60, 6);  // another I/J
+  row(10, 0.01, 200, 0.74, 0.001, 0.44, 7);
+  row(10, 0.01, 500, 0.75, 0.001, 0.45, 8);  // another size
+  const auto messages = da::merge_replicates(p);
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_NE(messages[0].find("t.tsv:3,5,7: 3 replicates"), std::string::npos) << messages[0];
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_NO_THROW(da::check_flow_points(p, "merged"));
+  EXPECT_NEAR(p.phi[0], 0.72, 1e-15);
+  EXPECT_NEAR(p.phi_err[0], 0.02 / std::sqrt(3.0), 1e-15);  // scatter: s = 0.02, n = 3
+  EXPECT_NEAR(p.mu[0], 0.42, 1e-15);
+  EXPECT_NEAR(p.mu_err[0], 0.1 / std::sqrt(3.0), 1e-15);  // block: sqrt(3 x 0.1^2) / 3
+  EXPECT_NEAR(p.I[0], 0.011, 1e-15);
+  EXPECT_EQ(p.line[0], 3u);
+  EXPECT_EQ(p.phi[1], 0.80);
+  EXPECT_EQ(p.phi[2], 0.90);
+  EXPECT_EQ(p.phi[3], 0.75);
+  // Without the imposed I a table has no replicates to merge.
+  da::FlowPoints q = make_points(collapsing_law(truth), 6);
+  const std::size_t n = q.size();
+  EXPECT_TRUE(da::merge_replicates(q).empty());
+  EXPECT_EQ(q.size(), n);
+}
+
+// The point of merging: replicates whose block errors are 5x too small (slow fluctuations the
+// blocks miss). The merged error covers the truth about as often as a 1-sigma interval of a
+// t distribution with 3 degrees of freedom (61 %); the block error alone would (17 %).
+TEST(Replicates, MergedErrorCoversTheTruthWhenBlockErrorsAreTooSmall) {
+  densus::Rng rng(11);
+  const double truth_phi = 0.75, sigma = 0.01, reported = 0.002;
+  const int groups = 2000, seeds = 4;
+  da::FlowPoints p;
+  for (int g = 0; g < groups; ++g)
+    for (int s = 0; s < seeds; ++s) {
+      p.I_over_J.push_back(1.0);
+      p.imposed_I.push_back(1e-3 * (g + 1));
+      p.I.push_back(1e-3 * (g + 1));
+      p.J.push_back(1e-3 * (g + 1));
+      p.phi.push_back(truth_phi + sigma * gaussian(rng));
+      p.phi_err.push_back(reported);
+      p.mu.push_back(0.4);
+      p.mu_err.push_back(0.01);
+    }
+  double block_covered = 0.0;
+  for (int g = 0; g < groups; ++g) {
+    double mean = 0.0;
+    for (int s = 0; s < seeds; ++s) mean += p.phi[g * seeds + s] / seeds;
+    block_covered += std::abs(mean - truth_phi) <= reported / std::sqrt(double(seeds));
+  }
+  da::merge_replicates(p);
+  ASSERT_EQ(p.size(), static_cast<std::size_t>(groups));
+  double covered = 0.0;
+  for (std::size_t g = 0; g < p.size(); ++g)
+    covered += std::abs(p.phi[g] - truth_phi) <= p.phi_err[g];
+  EXPECT_NEAR(covered / groups, 0.61, 0.04);
+  EXPECT_NEAR(block_covered / groups, 0.16, 0.03);
+}
+
 TEST(Table, ConstantsTableHasTheSixNamedRows) {
   const da::FlowPoints p = make_points(collapsing_law(truth), 13);
   const da::MasterCurveFit g = da::fit_master_curves(p);
