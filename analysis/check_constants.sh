@@ -7,9 +7,10 @@
 # The paper's values (PRL 109, 118305) live only here and in the figures' annotations.
 # Tolerances:
 #   quick:  alpha +- 15 %, phi_c +- 0.005, b +- 15 %, mu_c +- 0.02, and the fitted mu(K)
-#           within 0.02 of the paper's over the K range of curves_K.tsv (the data's, with the
-#           figure margins; mu_F and sqrt_K0 are judged through it: they are strongly
-#           correlated); the collapse test passes.
+#           within 0.02 of the paper's over the K range of the fitted points (points_K.tsv;
+#           curves_K.tsv extends it 3x either way for the figures, where no data constrain the
+#           fit); mu_F and sqrt_K0 are judged through it (they are strongly correlated); the
+#           collapse test passes.
 #   paper:  alpha +- 0.03, phi_c +- 0.002, b +- 0.03, mu_c +- 0.01, mu(K) within 0.01.
 set -eu
 [ $# -eq 2 ] || { echo "usage: check_constants.sh TABLES quick|paper" >&2; exit 2; }
@@ -20,7 +21,7 @@ case "$tier" in
   paper) tol="0.03 0.002 0.03 0.01 0.01" ;;
   *) echo "check_constants.sh: unknown tier '$tier'" >&2; exit 2 ;;
 esac
-for f in constants.tsv curves_K.tsv collapse.tsv; do
+for f in constants.tsv curves_K.tsv points_K.tsv collapse.tsv; do
   if [ ! -s "$tables/$f" ]; then
     echo "check_constants.sh: no $tier-tier results: $tables/$f is missing (run" \
       "'make figures TIER=$tier' first); nothing checked"
@@ -38,10 +39,17 @@ awk -F'\t' -v tol="$tol" -v tier="$tier" '
   }
   /^#/ || NF == 0 { next }
   FILENAME ~ /constants.tsv$/ && $1 != "name" { value[$1] = $2; err[$1] = $3; next }
+  FILENAME ~ /points_K.tsv$/ {
+    if ($1 == "I_over_J") { for (c = 1; c <= NF; ++c) pcol[$c] = c; next }
+    K = $(pcol["K"]) + 0
+    if (!(K_lo > 0) || K < K_lo) K_lo = K
+    if (K > K_hi) K_hi = K
+    next
+  }
   FILENAME ~ /curves_K.tsv$/ {
     if ($1 == "K") { for (c = 1; c <= NF; ++c) col[$c] = c; next }
     K = $(col["K"]); mu = $(col["mu_fit"])
-    if (K > 0) {
+    if (K >= K_lo && K <= K_hi) {
       ref = paper["mu_c"] + (paper["mu_F"] - paper["mu_c"]) / (1 + sqrt(paper["sqrt_K0"]^2 / K))
       d = mu - ref; if (d < 0) d = -d
       if (d > worst) { worst = d; worst_K = K }
@@ -64,12 +72,12 @@ awk -F'\t' -v tol="$tol" -v tier="$tier" '
       fails += !ok
     }
     ok = curve > 1 && worst <= t[5]
-    printf "%s mu(K)    fitted curve against the paper'"'"'s over the data: max |difference| %.3g at K = %.3g %s %.3g\n",
-           ok ? "ok  " : "FAIL", worst, worst_K, ok ? "<=" : ">", t[5]
+    printf "%s mu(K)    fitted curve against the paper'"'"'s over the data (K %.3g-%.3g): max |difference| %.3g at K = %.3g %s %.3g\n",
+           ok ? "ok  " : "FAIL", K_lo, K_hi, worst, worst_K, ok ? "<=" : ">", t[5]
     fails += !ok
     ok = collapse == 1
     printf "%s collapse test in K: %s\n", ok ? "ok  " : "FAIL", ok ? "passes" : "fails (collapse.tsv)"
     fails += !ok
     printf "%s tier: %d check(s) failed\n", tier, fails
     exit fails > 0
-  }' "$tables/constants.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv"
+  }' "$tables/constants.tsv" "$tables/points_K.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv"
