@@ -54,8 +54,9 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
     const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
     if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
     drop[r] = !keep;
-    const std::string where =
-        r < p.line.size() ? std::to_string(p.line[r]) : "row " + std::to_string(r);
+    const std::string where = r < p.merged_lines.size() ? p.merged_lines[r]
+                              : r < p.line.size()       ? std::to_string(p.line[r])
+                                                        : "row " + std::to_string(r);
     messages.push_back(p.source + ":" + where + ": the band's P^p = " +
                        format_number(p.pressure[r]) + " differs from the wall's load " +
                        format_number(p.wall_pressure[r]) + " by " +
@@ -73,6 +74,7 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
                   &p.wall_pressure, &p.imposed_I, &p.n_grains})
     filter(*v);
   filter(p.line);
+  filter(p.merged_lines);
   return messages;
 }
 
@@ -145,11 +147,12 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
       merged.wall_pressure.push_back(mean_of(p.wall_pressure, rows));
     }
     if (p.line.size() == p.size()) merged.line.push_back(p.line[rows[0]]);
-    if (rows.size() < 2) continue;
     std::string lines;
     for (std::size_t r : rows)
       lines += (lines.empty() ? "" : ",") +
                (p.line.size() == p.size() ? std::to_string(p.line[r]) : "row " + std::to_string(r));
+    merged.merged_lines.push_back(lines);
+    if (rows.size() < 2) continue;
     auto err = [](const char* name, const MeanAndError& m) {
       return std::string(name) + " " + format_number(m.mean) + " +- " + format_number(m.error) +
              " (seed scatter " + format_number(m.scatter) + ", block " + format_number(m.block) +

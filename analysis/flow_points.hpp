@@ -25,6 +25,7 @@ struct FlowPoints {
   /// (merge_replicates()).
   std::vector<double> imposed_I, n_grains;
   std::vector<std::size_t> line;
+  std::vector<std::string> merged_lines;  ///< after merge_replicates(): "8,11,35" for each row
   std::string source;  ///< the file the rows came from
 
   std::size_t size() const { return I.size(); }
@@ -35,7 +36,9 @@ struct FlowPoints {
 /// relaxing (e.g. the viscous regime's Darcy transient: the drag of a dilating or compacting
 /// packing carries part of the load), so its (phi, mu, J) are not those of a steady flow.
 /// Returns one "file:line: ..." message per such row, and removes the rows unless keep. No-op
-/// when the table has no pressure columns.
+/// when the table has no pressure columns. Run it after merge_replicates(): at 200 grains the
+/// band's pressure of one 6-strain run is off by up to 25 % by fluctuation alone, while a
+/// transient shows in every seed.
 std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
 inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
 

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # make figures: every campaign in one tier, then the tables, the fits and the figures.
-#   scripts/reproduce.sh TIER JOBS      (TIER: quick or paper)
+#   scripts/reproduce.sh TIER JOBS      (TIER: quick or paper; DENSUS_BIN: the executables)
 # Results: results/<tier>/<campaign>/<tier>/ (runs), results/<tier>/tables/ (TSV tables and
 # fits), results/<tier>/figures/ (PDF, PNG, report.md). Every step stops on the first error.
 set -euo pipefail
 tier=${1:-paper}
 jobs=${2:-$(nproc)}
 top=$(cd "$(dirname "$0")/.." && pwd)
-bin=$top/build/bin
+bin=${DENSUS_BIN:-$top/build/bin}  # the executables (CTest passes its build's)
 out=$top/results/$tier
 tables=$out/tables
 start=$(date +%s)

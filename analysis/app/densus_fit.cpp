@@ -201,11 +201,12 @@ int run(const Options& o) {
   for (const char* name : output_tables) std::filesystem::remove(o.out + "/" + name);
   std::vector<std::string> notes = {std::string("densus_fit ") + version + " from " + o.points};
   da::FlowPoints points = da::read_flow_points(o.points);
-  for (const std::string& m : da::unbalanced_points(points, o.max_imbalance, o.keep_unbalanced)) {
+  // Seeds merged first: the balance test then reads the mean band pressure of a point.
+  for (const std::string& m : da::merge_replicates(points)) {
     std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
     notes.push_back(m);
   }
-  for (const std::string& m : da::merge_replicates(points)) {
+  for (const std::string& m : da::unbalanced_points(points, o.max_imbalance, o.keep_unbalanced)) {
     std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
     notes.push_back(m);
   }

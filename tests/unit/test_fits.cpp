@@ -2,6 +2,7 @@
 // noise with stated errors (fixed seeds). The constants are our own choice, not the paper's.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -432,6 +433,30 @@ TEST(Replicates, SeedsOfOnePointMergeIntoTheirMean) {
   EXPECT_EQ(p.phi[1], 0.80);
   EXPECT_EQ(p.phi[2], 0.90);
   EXPECT_EQ(p.phi[3], 0.75);
+  // The balance test reads the merged point's mean band pressure and names all its lines.
+  da::FlowPoints b;
+  b.source = "b.tsv";
+  for (int k = 0; k < 4; ++k) {
+    const bool other = k == 3;
+    b.I_over_J.push_back(10);
+    b.imposed_I.push_back(other ? 0.03 : 0.01);
+    b.I.push_back(0.01);
+    b.J.push_back(0.001);
+    b.phi.push_back(0.8);
+    b.phi_err.push_back(0.001);
+    b.mu.push_back(0.3);
+    b.mu_err.push_back(0.01);
+    b.line.push_back(static_cast<std::size_t>(3 + k));
+    b.pressure.push_back(std::array{1.25, 0.8, 0.95, 0.85}[k]);  // seeds: mean 1.0
+    b.wall_pressure.push_back(1.0);
+  }
+  da::merge_replicates(b);
+  const auto unbalanced = da::unbalanced_points(b, da::kPressureImbalance, false);
+  ASSERT_EQ(unbalanced.size(), 1u);
+  EXPECT_NE(unbalanced[0].find("b.tsv:6: the band's P^p = 0.85"), std::string::npos)
+      << unbalanced[0];
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b.merged_lines[0], "3,4,5");
   // Without the imposed I a table has no replicates to merge.
   da::FlowPoints q = make_points(collapsing_law(truth), 6);
   const std::size_t n = q.size();
