@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "analysis/table.hpp"
+#include "engine/io/h5.hpp"
 
 namespace densus::analysis {
 namespace {
@@ -87,6 +88,28 @@ void write_correlation(const std::string& path, const std::vector<std::string>& 
     rows.push_back(row);
   }
   write_table(path, comments, header, rows);
+}
+
+void write_constants_h5(const std::string& path, const std::vector<std::string>& comments,
+                        const std::vector<NamedValue>& rows, const NllsResult& fit) {
+  H5Writer h5(path);
+  std::string notes;
+  for (const std::string& c : comments) notes += c + "\n";
+  h5.attr("/", "notes", notes);
+  for (const NamedValue& r : rows) {
+    h5.attr("constants/" + r.name, "value", r.value);
+    h5.attr("constants/" + r.name, "stderr", r.error);
+  }
+  const std::size_t n = fit.names.size();
+  std::vector<double> c(n * n);
+  std::string names;
+  for (std::size_t i = 0; i < n; ++i) {
+    names += (i ? " " : "") + fit.names[i];
+    for (std::size_t j = 0; j < n; ++j) c[i * n + j] = i == j ? 1.0 : fit.correlation(i, j);
+  }
+  h5.dataset("correlation", c, n, n);
+  h5.attr("correlation", "names", names);
+  h5.commit();
 }
 
 void write_collapse(const std::string& path, const std::vector<std::string>& comments,

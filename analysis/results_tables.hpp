@@ -45,6 +45,11 @@ void write_named_values(const std::string& path, const std::vector<std::string>&
                         const std::vector<NamedValue>& rows);
 void write_correlation(const std::string& path, const std::vector<std::string>& comments,
                        const NllsResult& fit);
+/// The same rows and the global fit's correlation matrix as HDF5: group /constants/<name> with
+/// attributes `value` and `stderr` per row; dataset /correlation (n x n) with attribute `names`
+/// (space-separated); root attribute `notes` (the comments, one a line).
+void write_constants_h5(const std::string& path, const std::vector<std::string>& comments,
+                        const std::vector<NamedValue>& rows, const NllsResult& fit);
 void write_collapse(const std::string& path, const std::vector<std::string>& comments,
                     const CollapseReport& report);
 void write_collapse_families(const std::string& path, const std::vector<std::string>& comments,

@@ -6,6 +6,7 @@
 //   constants.tsv        name value stderr: alpha phi_c b mu_c mu_F sqrt_K0, fit diagnostics,
 //                        the direct Eq. 8 fit (eq8_*) and the divergences (f_tau_*, f_p_*)
 //   correlation.tsv      correlation matrix of the six constants
+//   constants.h5         constants.tsv and the correlation matrix as HDF5 (results_tables.hpp)
 //   collapse.tsv         the collapse test (analysis/collapse.hpp), name value
 //   collapse_families.tsv  per-family residuals about the master curves
 //   curves_K.tsv         K, phi_fit, mu_fit on a log grid (Fig. 3a,b)
@@ -194,7 +195,7 @@ void write_dissipation(const Options& o, const DissipationResults& d, double alp
 /// The tables this program writes; stale copies from an earlier run are removed first, so that
 /// a failed run cannot leave old results that look like new ones.
 const char* const output_tables[] = {
-    "constants.tsv",  "correlation.tsv", "collapse.tsv",    "collapse_families.tsv", "curves_K.tsv",
+    "constants.tsv",  "constants.h5", "correlation.tsv", "collapse.tsv",    "collapse_families.tsv", "curves_K.tsv",
     "curves_phi.tsv", "points_K.tsv",    "dissipation.tsv", "curves_dissipation.tsv"};
 
 int run(const Options& o) {
@@ -234,6 +235,7 @@ int run(const Options& o) {
     rows.insert(rows.end(), more.begin(), more.end());
   da::write_named_values(o.out + "/constants.tsv", notes, rows);
   da::write_correlation(o.out + "/correlation.tsv", notes, global.fit);
+  da::write_constants_h5(o.out + "/constants.h5", notes, rows, global.fit);
   da::write_collapse(o.out + "/collapse.tsv", notes, collapse);
   da::write_collapse_families(o.out + "/collapse_families.tsv", notes, collapse);
   da::write_points_K(o.out + "/points_K.tsv", notes, points, global);

@@ -22,6 +22,7 @@
 #include "analysis/results_tables.hpp"
 #include "analysis/rheology.hpp"
 #include "analysis/table.hpp"
+#include "engine/io/h5.hpp"
 #include "engine/rng.hpp"
 
 namespace da = densus::analysis;
@@ -513,6 +514,21 @@ TEST(Table, ConstantsTableHasTheSixNamedRows) {
     EXPECT_EQ(values[i], g.fit.params[i]);
     EXPECT_EQ(errors[i], g.fit.stderrs[i]);
   }
+  // The HDF5 copy holds the same numbers and the correlation matrix.
+  const std::string h5_path = (dir / "constants.h5").string();
+  da::write_constants_h5(h5_path, {"test"}, da::constants_rows(g), g.fit);
+  const densus::H5Reader h5(h5_path);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const std::string group = "constants/" + da::rheology_constant_names()[i];
+    EXPECT_EQ(h5.attr_double(group, "value"), g.fit.params[i]);
+    EXPECT_EQ(h5.attr_double(group, "stderr"), g.fit.stderrs[i]);
+  }
+  const densus::H5Matrix c = h5.dataset_matrix("correlation");
+  ASSERT_EQ(c.rows, 6u);
+  EXPECT_EQ(c(0, 0), 1.0);
+  EXPECT_EQ(c(0, 1), g.fit.correlation(0, 1));
+  EXPECT_EQ(h5.attr_string("correlation", "names").substr(0, 11), "alpha phi_c");
+  EXPECT_EQ(h5.attr_string("/", "notes"), "test\n");
   std::filesystem::remove_all(dir);
 }
 
