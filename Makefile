@@ -15,7 +15,7 @@ build: deps
 	@cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE "paper|tier_results"
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE tier_results
 
 bench: build
 	@$(BUILD)/bin/densus_bench

@@ -13,8 +13,10 @@ if(ANALYSIS_SOURCES)
 endif()
 
 # The fitted constants against the paper's (issue 6 (b), (c); check_constants.sh), on the
-# results that `make figures` wrote. Skipped (exit 77) when that tier has not been run. Both
-# are outside `make test` (-LE "paper|tier_results"): `ctest -L tier_results` or `-L paper`.
+# results that `make figures` wrote. Skipped (exit 77, with a message) when that tier has not
+# been run. constants.paper is in `make test`: it checks the paper tier whenever its results
+# exist. constants.quick is not (`make test` runs -LE tier_results): its collapse test fails
+# at 200 grains (README), and `make test` would have to run the quick tier first (~7 min).
 foreach(tier quick paper)
   add_test(NAME constants.${tier}
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh
