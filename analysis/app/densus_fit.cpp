@@ -195,8 +195,9 @@ void write_dissipation(const Options& o, const DissipationResults& d, double alp
 /// The tables this program writes; stale copies from an earlier run are removed first, so that
 /// a failed run cannot leave old results that look like new ones.
 const char* const output_tables[] = {
-    "constants.tsv",  "constants.h5", "correlation.tsv", "collapse.tsv",    "collapse_families.tsv", "curves_K.tsv",
-    "curves_phi.tsv", "points_K.tsv",    "dissipation.tsv", "curves_dissipation.tsv"};
+    "constants.tsv",   "constants.h5",          "correlation.tsv", "collapse.tsv",
+    "collapse_families.tsv", "curves_K.tsv",    "curves_phi.tsv",  "points_K.tsv",
+    "dissipation.tsv", "curves_dissipation.tsv"};
 
 int run(const Options& o) {
   for (const char* name : output_tables) std::filesystem::remove(o.out + "/" + name);
