@@ -7,7 +7,7 @@ set -euo pipefail
 tier=${1:-paper}
 jobs=${2:-$(nproc)}
 top=$(cd "$(dirname "$0")/.." && pwd)
-bin=${DENSUS_BIN:-$top/build/bin}  # the executables (CTest passes its build's)
+bin=${DENSUS_BIN:-$top/build/bin}  # the executables (another build: DENSUS_BIN=.../bin)
 out=$top/results/$tier
 tables=$out/tables
 start=$(date +%s)
