@@ -60,15 +60,6 @@ namespace {
 /// Which half kick of the step: the real trajectory (ledger and fluid deposits) or the predictor.
 enum class Kick : bool { predict = false, record = true };
 
-/// Runs body(begin, end) on the `chunks` fixed pieces of [0, n) (chunk_begin), in parallel when
-/// there are several; one chunk is the plain call body(0, n).
-template <class Body>
-void for_chunks(std::size_t n, int chunks, const Body& body) {
-  if (chunks <= 1) return body(std::size_t{0}, n);
-#pragma omp parallel for num_threads(chunks) schedule(static, 1)
-  for (int c = 0; c < chunks; ++c) body(chunk_begin(n, chunks, c), chunk_begin(n, chunks, c + 1));
-}
-
 // The dry kicks, one component at a time: loops over __restrict pointer parameters, so that GCC
 // vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
 // vectors' data pointers would otherwise be reloaded after every store).

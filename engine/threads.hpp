@@ -26,4 +26,14 @@ inline std::size_t chunk_begin(std::size_t n, int chunks, int c) {
   return c >= chunks ? n : n / static_cast<std::size_t>(chunks) * static_cast<std::size_t>(c);
 }
 
+/// Runs body(begin, end) on the `chunks` fixed pieces of [0, n) (chunk_begin), in parallel when
+/// there are several; one chunk is the plain call body(0, n), outside any OpenMP region (even an
+/// `if (false)` region calls GOMP_parallel: measured at ~40 % of a 200-grain step).
+template <class Body>
+void for_chunks(std::size_t n, int chunks, const Body& body) {
+  if (chunks <= 1) return body(std::size_t{0}, n);
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+  for (int c = 0; c < chunks; ++c) body(chunk_begin(n, chunks, c), chunk_begin(n, chunks, c + 1));
+}
+
 }  // namespace densus

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "engine/threads.hpp"
+
 namespace densus {
 
 void Walls::impose_shear_velocity() {
@@ -16,23 +18,17 @@ void Walls::place_grains(Particles& p, const Box& box, int threads) const {
     // offset + shift stays in [0, 2 L_x), where fold_x is exact.
     const double shift = w->x - box.lx * std::floor(w->x / box.lx);
     const std::size_t n = w->grains.size();
-    auto place = [&](std::size_t k) {
-      const std::uint32_t i = w->grains[k];
-      p.x[i] = box.fold_x(w->x_offset[k] + shift);
-      p.y[i] = w->y_offset[k] + w->y;
-      p.vx[i] = w->vx;
-      p.vy[i] = w->vy;
-      p.omega[i] = 0.0;
-    };
-    // Serial without entering OpenMP: even an `if (false)` region costs GOMP_parallel's
-    // set-up, measured at ~40 % of a 200-grain step. Threads write disjoint grains: the same
-    // result with any count.
-    if (threads <= 1) {
-      for (std::size_t k = 0; k < n; ++k) place(k);
-      continue;
-    }
-#pragma omp parallel for num_threads(threads) schedule(static)
-    for (std::size_t k = 0; k < n; ++k) place(k);
+    // Threads write disjoint grains: the same result with any count.
+    for_chunks(n, threads, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const std::uint32_t i = w->grains[k];
+        p.x[i] = box.fold_x(w->x_offset[k] + shift);
+        p.y[i] = w->y_offset[k] + w->y;
+        p.vx[i] = w->vx;
+        p.vy[i] = w->vy;
+        p.omega[i] = 0.0;
+      }
+    });
   }
 }
 
