@@ -80,6 +80,13 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
 
 namespace {
 
+/// Mean of values[rows].
+double mean_of(const std::vector<double>& values, const std::vector<std::size_t>& rows) {
+  double sum = 0.0;
+  for (std::size_t r : rows) sum += values[r];
+  return sum / static_cast<double>(rows.size());
+}
+
 struct MeanAndError {
   double mean, error, block, scatter;
 };
@@ -88,12 +95,9 @@ struct MeanAndError {
 MeanAndError replicate_mean(const std::vector<double>& values, const std::vector<double>& errors,
                             const std::vector<std::size_t>& rows) {
   const double n = static_cast<double>(rows.size());
-  double sum = 0.0, sum_err2 = 0.0;
-  for (std::size_t r : rows) {
-    sum += values[r];
-    sum_err2 += errors[r] * errors[r];
-  }
-  const double mean = sum / n;
+  double sum_err2 = 0.0;
+  for (std::size_t r : rows) sum_err2 += errors[r] * errors[r];
+  const double mean = mean_of(values, rows);
   double ss = 0.0;
   for (std::size_t r : rows) ss += (values[r] - mean) * (values[r] - mean);
   const double block = std::sqrt(sum_err2) / n;
@@ -124,11 +128,6 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
 
   FlowPoints merged;
   merged.source = p.source;
-  auto mean_of = [](const std::vector<double>& v, const std::vector<std::size_t>& rows) {
-    double sum = 0.0;
-    for (std::size_t r : rows) sum += v[r];
-    return sum / static_cast<double>(rows.size());
-  };
   const bool balance = p.pressure.size() == p.size() && p.wall_pressure.size() == p.size();
   for (const auto& rows : groups) {
     const MeanAndError phi = replicate_mean(p.phi, p.phi_err, rows);
