@@ -272,6 +272,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   DragParams dp;
   dp.viscosity = eta;
   dp.stokes_size_factor = p.stokes_size_factor != 0;
+  dp.archimedes = p.archimedes != 0;
   e.pipeline.fluid = make_fluid_coupling(fp, dp, e.scene);
   if (p.lubrication) {
     LubricationParams lp;

@@ -43,6 +43,8 @@ const std::vector<Row>& rows() {
        &RunParams::n_slabs},
       {{"stokes_size_factor", "0/1", "1: drag 3 pi eta d_i; 0: the paper's 3 pi eta"},
        &RunParams::stokes_size_factor},
+      {{"archimedes", "0/1", "1: Archimedes phi/(1 - phi) f_drag (paper); 0: drag alone"},
+       &RunParams::archimedes},
       {{"alpha", "1", "used only to form K = J + alpha I^2"}, &RunParams::alpha},
       {{"band_margin", "d", "the central band keeps this far from each wall's grain line"},
        &RunParams::band_margin},
@@ -198,6 +200,7 @@ void validate(const RunParams& p) {
   require(p.n_slabs <= 100'000, "n_slabs", "must be <= 1e5");
   require(p.stokes_size_factor == 0 || p.stokes_size_factor == 1, "stokes_size_factor",
           "must be 0 or 1");
+  require(p.archimedes == 0 || p.archimedes == 1, "archimedes", "must be 0 or 1");
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.dilation_strain >= 0.0 && std::isfinite(p.dilation_strain), "dilation_strain",
           "must be finite and >= 0");

@@ -30,6 +30,7 @@ struct RunParams {
   std::int64_t profile_memory = 1;
   std::int64_t n_slabs = 0;
   std::int64_t stokes_size_factor = 0;
+  std::int64_t archimedes = 1;  ///< 0: drag alone, without f_archi = phi/(1 - phi) f_drag
   std::int64_t lubrication = 0;      ///< 1: lubrication films between grains (PRL Eqs. 2-3)
   double lubrication_delta = 0.05;   ///< regularisation length delta [d]
   // The measurements.
