@@ -43,6 +43,9 @@ FlowPoints read_flow_points(const std::string& path) {
     require_positive(p.imposed_I, "inertial_number");
   }
   if (table.has_column("n_grains")) p.n_grains = table.numeric_column("n_grains");
+  if (table.has_column("replicate_of"))
+    for (std::size_t r = 0; r < p.size(); ++r)
+      p.replicate_of.push_back(table.cell(r, "replicate_of"));
   return p;
 }
 
@@ -75,6 +78,7 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
     filter(*v);
   filter(p.line);
   filter(p.merged_lines);
+  filter(p.replicate_of);
   return messages;
 }
 
@@ -109,13 +113,16 @@ MeanAndError replicate_mean(const std::vector<double>& values, const std::vector
 
 std::vector<std::string> merge_replicates(FlowPoints& p) {
   std::vector<std::string> messages;
-  if (p.imposed_I.size() != p.size()) return messages;
+  const bool keyed = p.replicate_of.size() == p.size();
+  const bool imposed = p.imposed_I.size() == p.size();
+  if (!keyed && !imposed) return messages;
   auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); };
   const bool sized = p.n_grains.size() == p.size();
   std::vector<std::vector<std::size_t>> groups;  // in order of first appearance
   for (std::size_t r = 0; r < p.size(); ++r) {
     auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& rows) {
       const std::size_t q = rows[0];
+      if (keyed) return p.replicate_of[q] == p.replicate_of[r];
       return same(p.I_over_J[q], p.I_over_J[r]) && same(p.imposed_I[q], p.imposed_I[r]) &&
              (!sized || same(p.n_grains[q], p.n_grains[r]));
     });
@@ -133,8 +140,9 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
     const MeanAndError phi = replicate_mean(p.phi, p.phi_err, rows);
     const MeanAndError mu = replicate_mean(p.mu, p.mu_err, rows);
     merged.I_over_J.push_back(p.I_over_J[rows[0]]);
-    merged.imposed_I.push_back(p.imposed_I[rows[0]]);
+    if (imposed) merged.imposed_I.push_back(p.imposed_I[rows[0]]);
     if (sized) merged.n_grains.push_back(p.n_grains[rows[0]]);
+    if (keyed) merged.replicate_of.push_back(p.replicate_of[rows[0]]);
     merged.I.push_back(mean_of(p.I, rows));
     merged.J.push_back(mean_of(p.J, rows));
     merged.phi.push_back(phi.mean);
@@ -159,7 +167,7 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
     };
     messages.push_back(p.source + ":" + lines + ": " + std::to_string(rows.size()) +
                        " replicates of I/J = " + format_number(p.I_over_J[rows[0]]) +
-                       ", imposed I = " + format_number(p.imposed_I[rows[0]]) +
+                       (imposed ? ", imposed I = " + format_number(p.imposed_I[rows[0]]) : "") +
                        " merged into one point: " + err("phi", phi) + ", " + err("mu", mu));
   }
   p = std::move(merged);

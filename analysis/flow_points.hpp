@@ -24,6 +24,9 @@ struct FlowPoints {
   /// number of grains, which tell the replicates of one campaign point apart from other points
   /// (merge_replicates()).
   std::vector<double> imposed_I, n_grains;
+  /// Optional: densus_export's replicate_of, a hash of every run parameter but the seed; when
+  /// present, rows are replicates exactly when it is equal (merge_replicates()).
+  std::vector<std::string> replicate_of;
   std::vector<std::size_t> line;
   std::vector<std::string> merged_lines;  ///< after merge_replicates(): "8,11,35" for each row
   std::string source;  ///< the file the rows came from
@@ -42,15 +45,16 @@ struct FlowPoints {
 std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
 inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
 
-/// Replicates: rows of one campaign point run with different seeds, i.e. equal I/J, imposed I
-/// and (when the table has it) n_grains, within a relative 1e-9. A table must not mix points
-/// that differ in another parameter only. Each group becomes one row, the plain mean of its
+/// Replicates: rows of one campaign point run with different seeds, i.e. an equal replicate_of
+/// key or, in a table without one, equal I/J, imposed I and (when the table has it) n_grains,
+/// within a relative 1e-9 (such a table must not mix points that differ in another parameter
+/// only, e.g. the restitution). Each group becomes one row, the plain mean of its
 /// replicates (every seed an equally valid realisation), with the standard error
 ///     max(block, scatter),  block = sqrt(sum err_r^2) / n,  scatter = s / sqrt(n),
 /// s the replicates' sample standard deviation. A short run's block error misses fluctuations
 /// slower than its longest blocks; the spread between seeds does not. Applies to phi and mu; I,
 /// J and the pressures are averaged. Returns one "file:lines: ..." message per merged group.
-/// No-op when the table has no imposed_I column.
+/// No-op when the table has neither a replicate_of nor an imposed_I column.
 std::vector<std::string> merge_replicates(FlowPoints& points);
 
 /// Reads and checks the points table; errors name the file, line and column.

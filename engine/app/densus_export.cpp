@@ -9,9 +9,11 @@
 // momentum balance makes the two equal), contacts (per grain), sliding (fraction); the
 // fractions of the dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
 // (0 for a term the run did not have); then alpha, status, n_grains, seed, and the run's
-// cost: wall_seconds, steps, particle_steps (steps x bulk grains). --param=KEY (repeatable)
-// appends the run parameter KEY as it was given (e.g. kn, dt_fraction). A file without a
-// complete summary is an error naming it.
+// cost: wall_seconds, steps, particle_steps (steps x bulk grains), and replicate_of: a hash of
+// every run parameter but the seed and the bookkeeping ones (output, start_from, threads,
+// checkpoint_seconds), equal exactly for the replicates of one point (analysis/flow_points.hpp).
+// --param=KEY (repeatable) appends the run parameter KEY as it was given (e.g. kn,
+// dt_fraction). A file without a complete summary is an error naming it.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -22,6 +24,25 @@
 #include <vector>
 
 #include "engine/io/h5.hpp"
+
+namespace {
+/// replicate_of (see above): FNV-1a over "name=value\n" of the parameters in name order.
+std::string replicate_key(const densus::H5Reader& h5) {
+  std::vector<std::string> names = h5.attr_names("parameters");
+  std::sort(names.begin(), names.end());
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const std::string& name : names) {
+    if (name == "seed" || name == "output" || name == "start_from" || name == "threads" ||
+        name == "checkpoint_seconds")
+      continue;
+    for (char ch : name + "=" + h5.attr_string("parameters", name) + "\n")
+      hash = (hash ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(hash));
+  return buf;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace densus;
@@ -54,7 +75,7 @@ int main(int argc, char** argv) {
   std::string out = "# densus_export: one row per point; units rho = P = d = 1; <x>_err is the "
                     "block-averaging standard error of <x>\npoint\tI_over_J";
   for (const auto& [col, name] : columns) out += std::string("\t") + col + "\t" + col + "_err";
-  out += "\talpha\tstatus\tn_grains\tseed\twall_seconds\tsteps\tparticle_steps";
+  out += "\talpha\tstatus\tn_grains\tseed\twall_seconds\tsteps\tparticle_steps\treplicate_of";
   for (const std::string& key : params) out += "\t" + key;
   out += "\n";
   try {
@@ -88,6 +109,7 @@ int main(int argc, char** argv) {
                     static_cast<long long>(steps),
                     static_cast<double>(steps) * std::stod(h5.attr_string("parameters", "n_grains")));
       out += buf;
+      out += "\t" + replicate_key(h5);
       for (const std::string& key : params) {
         const std::vector<std::string> names = h5.attr_names("parameters");
         if (std::find(names.begin(), names.end(), key) == names.end())

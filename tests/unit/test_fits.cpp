@@ -420,6 +420,7 @@ TEST(Replicates, SeedsOfOnePointMergeIntoTheirMean) {
   row(100, 0.01, 200, 0.90, 0.001, 0.60, 6);  // another I/J
   row(10, 0.01, 200, 0.74, 0.001, 0.44, 7);
   row(10, 0.01, 500, 0.75, 0.001, 0.45, 8);  // another size
+  const da::FlowPoints p0 = p;
   const auto messages = da::merge_replicates(p);
   ASSERT_EQ(messages.size(), 1u);
   EXPECT_NE(messages[0].find("t.tsv:3,5,7: 3 replicates"), std::string::npos) << messages[0];
@@ -458,7 +459,20 @@ TEST(Replicates, SeedsOfOnePointMergeIntoTheirMean) {
       << unbalanced[0];
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b.merged_lines[0], "3,4,5");
-  // Without the imposed I a table has no replicates to merge.
+  // With densus_export's replicate_of key, rows of one I/J and imposed I but another
+  // parameter (e.g. the restitution) stay apart, and the key alone groups the seeds.
+  da::FlowPoints k = p0;
+  k.replicate_of = {"e05", "e05", "e09", "e09", "e05", "e05"};
+  k.imposed_I.clear();
+  const auto keyed = da::merge_replicates(k);
+  ASSERT_EQ(keyed.size(), 2u);
+  EXPECT_NE(keyed[0].find("t.tsv:3,4,7,8: 4 replicates of I/J = 10 merged"), std::string::npos)
+      << keyed[0];
+  EXPECT_NE(keyed[1].find("t.tsv:5,6: 2 replicates"), std::string::npos) << keyed[1];
+  ASSERT_EQ(k.size(), 2u);
+  EXPECT_EQ(k.replicate_of, (std::vector<std::string>{"e05", "e09"}));
+  EXPECT_NEAR(k.phi[1], 0.81, 1e-15);
+  // Without the imposed I or a key a table has no replicates to merge.
   da::FlowPoints q = make_points(collapsing_law(truth), 6);
   const std::size_t n = q.size();
   EXPECT_TRUE(da::merge_replicates(q).empty());
