@@ -43,8 +43,9 @@ const char* const version = densus::git_version();
 const char* const usage =
     "usage: densus_fit --points FILE --out DIR [options]\n"
     "  --points FILE            points table (columns I_over_J I J phi phi_err mu mu_err;\n"
-    "                           with an inertial_number column, the imposed I, the replicate\n"
-    "                           seeds of a point are merged into one: flow_points.hpp)\n"
+    "                           with densus_export's replicate_of column (or else an\n"
+    "                           inertial_number column, the imposed I), the replicate seeds\n"
+    "                           of a point are merged into one: flow_points.hpp)\n"
     "  --out DIR                output directory (created if missing)\n"
     "  --dissipation FILE       table of dissipation fractions (columns I J NAME NAME_err)\n"
     "  --fraction NAME          a fraction column to fit (repeatable; needs --dissipation)\n"
