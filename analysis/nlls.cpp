@@ -140,22 +140,28 @@ NllsResult solve_nlls(const NllsProblem& pb, const NllsOptions& options) {
                                          nullptr, nullptr, &info, w.get());
   if (ctx.error) std::rethrow_exception(ctx.error);
   // GSL stops with "no progress" when no trial step from the start lowers chi2. That is the
-  // case when the start is already the minimum (e.g. a parameter found in closed form), which
-  // we accept only if the scaled gradient there is negligible (GSL's own gtol test, with the
-  // gradient of the start, since no step was taken).
+  // case when the start is already the minimum (e.g. a parameter found in closed form, or the
+  // solution of a previous pass with nearly the same weights), which we accept only if the
+  // Gauss-Newton step from there, (J^T J)^-1 J^T f, is below 1e-3 of every parameter's
+  // standard error: the start is then the minimum to far better than the data can tell.
   bool started_at_minimum = false;
   if (status == GSL_EMAXITER && info == GSL_ENOPROG) {
     const gsl_matrix* jac0 = gsl_multifit_nlinear_jac(w.get());
     const gsl_vector* f0 = gsl_multifit_nlinear_residual(w.get());
-    const gsl_vector* x0_now = gsl_multifit_nlinear_position(w.get());
-    double gnorm = 0.0, cost = 0.0;
-    for (std::size_t k = 0; k < n; ++k) cost += 0.5 * gsl_vector_get(f0, k) * gsl_vector_get(f0, k);
+    std::unique_ptr<gsl_matrix, MatrixDeleter> c0(gsl_matrix_alloc(p, p));
+    gsl_multifit_nlinear_covar(jac0, 1e-9, c0.get());
+    std::vector<double> g(p, 0.0);  // J^T f
+    for (std::size_t i = 0; i < p; ++i)
+      for (std::size_t k = 0; k < n; ++k)
+        g[i] += gsl_matrix_get(jac0, k, i) * gsl_vector_get(f0, k);
+    bool small = true;  // an undetermined parameter (zero row) has step 0 <= 0
     for (std::size_t i = 0; i < p; ++i) {
-      double g = 0.0;
-      for (std::size_t k = 0; k < n; ++k) g += gsl_matrix_get(jac0, k, i) * gsl_vector_get(f0, k);
-      gnorm = std::max(gnorm, std::abs(g) * std::max(std::abs(gsl_vector_get(x0_now, i)), 1.0));
+      double step = 0.0;
+      for (std::size_t j = 0; j < p; ++j) step += gsl_matrix_get(c0.get(), i, j) * g[j];
+      const double sd = std::sqrt(gsl_matrix_get(c0.get(), i, i));
+      if (!(std::abs(step) <= 1e-3 * sd)) small = false;
     }
-    if (gnorm <= 1e-8 * std::max(cost, 1.0)) {
+    if (small) {
       status = GSL_SUCCESS;
       started_at_minimum = true;
     }

@@ -241,6 +241,20 @@ TEST(Divergence, FtauDivergesMoreSlowlyAwayFromJamming) {
   EXPECT_LT(f.n, 2.0);
 }
 
+// f_tau's fit reweights its points by the effective variance of the last pass; once that has
+// converged, the next pass starts at its own minimum and no step can lower chi2 (GSL: "no
+// progress"). That is the fixed point reached, not a failed fit (it once stopped densus_fit on
+// the 1000-grain data of campaigns/VISCOUS_BRANCH.md).
+TEST(Divergence, FtauConvergesOnEveryNoiseRealisation) {
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const da::FlowPoints p = make_points(collapsing_law(truth), seed);
+    const da::MasterCurveFit g = da::fit_master_curves(p);
+    EXPECT_NO_THROW(da::fit_divergence(p, g.constants.alpha, da::StressFunction::f_tau,
+                                       g.constants.phi_c, false))
+        << "seed " << seed;
+  }
+}
+
 TEST(Dissipation, FractionFitRecoversCoefficientAndAlpha) {
   // Points at fixed phi (K = K_star) over I/J from 1e-2 to 1e3: alpha I^2 + I/(I/J) = K_star.
   const double K_star = 0.01, c = 0.7;
