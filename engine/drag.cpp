@@ -64,12 +64,15 @@ double square_moment(double x) {
 void DragParams::validate() const {
   if (!(viscosity >= 0.0) || !std::isfinite(viscosity))
     throw std::invalid_argument("DragParams: viscosity must be finite and >= 0");
+  if (!(archimedes_phi >= 0.0 && archimedes_phi < 1.0))
+    throw std::invalid_argument("DragParams: archimedes_phi must be in [0, 1) (0: local phi)");
 }
 
 double drag_coefficient(const DragParams& params, double diameter, double phi_local) {
   double c = 3.0 * pi * params.viscosity;  // PRL Eq. (1), in units of the mean diameter
   if (params.stokes_size_factor) c *= diameter;
   if (params.archimedes) {  // f_drag + f_archi = f_drag/(1 - phi), PRL (iii)
+    if (params.archimedes_phi > 0.0) phi_local = params.archimedes_phi;
     if (!(phi_local >= 0.0 && phi_local < 1.0))
       throw std::domain_error("drag_coefficient: local volume fraction " +
                               std::to_string(phi_local) + " outside [0, 1)");

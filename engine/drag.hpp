@@ -34,6 +34,10 @@ struct DragParams {
   double viscosity = 0.0;           ///< eta_f
   bool stokes_size_factor = false;  ///< false: 3 pi eta_f (paper, d = 1); true: 3 pi eta_f d_i
   bool archimedes = true;           ///< add f_archi = phi/(1 - phi) f_drag
+  /// phi in that factor: 0 = the local phi(y) at the grain (the paper's text); a value in
+  /// (0, 1) holds it fixed for every grain, a reading under which the drag factor does not
+  /// follow the packing (campaigns/VISCOUS_BRANCH.md).
+  double archimedes_phi = 0.0;
 
   /// Throws std::invalid_argument naming the inconsistent field.
   void validate() const;

@@ -273,6 +273,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   dp.viscosity = eta;
   dp.stokes_size_factor = p.stokes_size_factor != 0;
   dp.archimedes = p.archimedes != 0;
+  dp.archimedes_phi = p.archimedes_phi;
   e.pipeline.fluid = make_fluid_coupling(fp, dp, e.scene);
   if (p.lubrication) {
     LubricationParams lp;

@@ -45,6 +45,8 @@ const std::vector<Row>& rows() {
        &RunParams::stokes_size_factor},
       {{"archimedes", "0/1", "1: Archimedes phi/(1 - phi) f_drag (paper); 0: drag alone"},
        &RunParams::archimedes},
+      {{"archimedes_phi", "1", "phi of the factor 1/(1 - phi); 0 = local phi(y), the paper's"},
+       &RunParams::archimedes_phi},
       {{"alpha", "1", "used only to form K = J + alpha I^2"}, &RunParams::alpha},
       {{"band_margin", "d", "the central band keeps this far from each wall's grain line"},
        &RunParams::band_margin},
@@ -201,6 +203,8 @@ void validate(const RunParams& p) {
   require(p.stokes_size_factor == 0 || p.stokes_size_factor == 1, "stokes_size_factor",
           "must be 0 or 1");
   require(p.archimedes == 0 || p.archimedes == 1, "archimedes", "must be 0 or 1");
+  require(p.archimedes_phi >= 0.0 && p.archimedes_phi < 1.0, "archimedes_phi",
+          "must be in [0, 1) (0: the local phi)");
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.dilation_strain >= 0.0 && std::isfinite(p.dilation_strain), "dilation_strain",
           "must be finite and >= 0");

@@ -31,6 +31,7 @@ struct RunParams {
   std::int64_t n_slabs = 0;
   std::int64_t stokes_size_factor = 0;
   std::int64_t archimedes = 1;  ///< 0: drag alone, without f_archi = phi/(1 - phi) f_drag
+  double archimedes_phi = 0.0;  ///< phi of that factor; 0 = the local phi(y) (DragParams)
   std::int64_t lubrication = 0;      ///< 1: lubrication films between grains (PRL Eqs. 2-3)
   double lubrication_delta = 0.05;   ///< regularisation length delta [d]
   // The measurements.

@@ -34,6 +34,13 @@ TEST(Drag, CoefficientFollowsThePaper) {
   EXPECT_THROW(drag_coefficient(p, 0.7, 1.0), std::domain_error);
   EXPECT_THROW(drag_coefficient(p, 0.7, -0.1), std::domain_error);
   EXPECT_THROW(DragParams{-1.0}.validate(), std::invalid_argument);
+  // A fixed phi in the factor replaces the local one, whatever the grain's height.
+  p.stokes_size_factor = false;
+  p.archimedes_phi = 0.65;
+  EXPECT_DOUBLE_EQ(drag_coefficient(p, 0.7, phi), 3 * pi * eta / (1 - 0.65));
+  EXPECT_DOUBLE_EQ(drag_coefficient(p, 0.7, 0.9), 3 * pi * eta / (1 - 0.65));
+  p.archimedes_phi = 1.0;
+  EXPECT_THROW(p.validate(), std::invalid_argument);
   EXPECT_DOUBLE_EQ(explicit_drag_dt_limit(4.0, 2.0), 1.0);
   EXPECT_TRUE(std::isinf(explicit_drag_dt_limit(0.0, 2.0)));
 }
