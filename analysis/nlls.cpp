@@ -93,6 +93,7 @@ std::size_t NllsResult::index(std::string_view name) const {
 }
 
 double NllsResult::correlation(std::size_t i, std::size_t j) const {
+  if (i == j) return 1.0;
   const std::size_t p = params.size();
   return covariance[i * p + j] / (stderrs[i] * stderrs[j]);
 }

@@ -79,6 +79,8 @@ struct NllsResult {
   std::size_t index(std::string_view name) const;  ///< throws std::out_of_range
   double value(std::string_view name) const { return params[index(name)]; }
   double stderr_of(std::string_view name) const { return stderrs[index(name)]; }
+  /// covariance_ij / (stderr_i stderr_j); exactly 1 on the diagonal (also for a parameter the
+  /// data do not determine, whose stderr is 0).
   double correlation(std::size_t i, std::size_t j) const;
 };
 

@@ -84,7 +84,7 @@ void write_correlation(const std::string& path, const std::vector<std::string>& 
   for (std::size_t i = 0; i < fit.names.size(); ++i) {
     std::vector<std::string> row = {fit.names[i]};
     for (std::size_t j = 0; j < fit.names.size(); ++j)
-      row.push_back(format_number(i == j ? 1.0 : fit.correlation(i, j)));
+      row.push_back(format_number(fit.correlation(i, j)));
     rows.push_back(row);
   }
   write_table(path, comments, header, rows);
@@ -105,7 +105,7 @@ void write_constants_h5(const std::string& path, const std::vector<std::string>&
   std::string names;
   for (std::size_t i = 0; i < n; ++i) {
     names += (i ? " " : "") + fit.names[i];
-    for (std::size_t j = 0; j < n; ++j) c[i * n + j] = i == j ? 1.0 : fit.correlation(i, j);
+    for (std::size_t j = 0; j < n; ++j) c[i * n + j] = fit.correlation(i, j);
   }
   h5.dataset("correlation", c, n, n);
   h5.attr("correlation", "names", names);
