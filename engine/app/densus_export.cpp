@@ -26,10 +26,8 @@
 #include "engine/io/h5.hpp"
 
 namespace {
-/// replicate_of (see above): FNV-1a over "name=value\n" of the parameters in name order.
-std::string replicate_key(const densus::H5Reader& h5) {
-  std::vector<std::string> names = h5.attr_names("parameters");
-  std::sort(names.begin(), names.end());
+/// replicate_of (see above): FNV-1a over "name=value\n" of the parameters `names` (sorted).
+std::string replicate_key(const densus::H5Reader& h5, const std::vector<std::string>& names) {
   std::uint64_t hash = 1469598103934665603ull;
   for (const std::string& name : names) {
     if (name == "seed" || name == "output" || name == "start_from" || name == "threads" ||
@@ -109,10 +107,11 @@ int main(int argc, char** argv) {
                     static_cast<long long>(steps),
                     static_cast<double>(steps) * std::stod(h5.attr_string("parameters", "n_grains")));
       out += buf;
-      out += "\t" + replicate_key(h5);
+      std::vector<std::string> names = h5.attr_names("parameters");
+      std::sort(names.begin(), names.end());
+      out += "\t" + replicate_key(h5, names);
       for (const std::string& key : params) {
-        const std::vector<std::string> names = h5.attr_names("parameters");
-        if (std::find(names.begin(), names.end(), key) == names.end())
+        if (!std::binary_search(names.begin(), names.end(), key))
           throw std::runtime_error(file + ": no parameter '" + key + "'");
         out += "\t" + h5.attr_string("parameters", key);
       }
