@@ -31,10 +31,6 @@ FluidCoupling::FluidCoupling(const FluidParams& fluid, const DragParams& drag, c
   cache_profile();
   drag_.validate();
   if (refresh_every < 0) throw std::invalid_argument("FluidCoupling: refresh_every must be >= 0");
-  if (drag_.viscosity != fluid.viscosity)
-    throw std::invalid_argument("FluidCoupling: DragParams.viscosity " +
-                                std::to_string(drag_.viscosity) + " differs from " +
-                                "FluidParams.viscosity " + std::to_string(fluid.viscosity));
   refresh(s);
 }
 
@@ -274,7 +270,7 @@ double FluidCoupling::profile_gain() const {
   double sum_c = 0.0;
   for (double c : grain_.c) sum_c += c;
   const double h = profile_.gap();
-  return sum_c / (drag_.viscosity * lx_ * h) * (h / pi) * (h / pi);
+  return sum_c / (profile_.viscosity() * lx_ * h) * (h / pi) * (h / pi);
 }
 
 std::unique_ptr<FluidCoupling> make_fluid_coupling(const FluidParams& fluid,

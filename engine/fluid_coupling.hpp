@@ -16,6 +16,11 @@
 ///                    steps, by default every step); phi(y) and the c_i are refreshed every
 ///                    refresh_every steps (default 200).
 ///
+/// Viscosities. The paper has one fluid: FluidParams::viscosity (the profile's stress) equals
+/// DragParams::viscosity (the drag's eta_f). They may differ, to separate the fluid's own
+/// stress and screening length sqrt(eta_f (1 - phi)/(3 pi n)) from the drag (RunParams key
+/// fluid_viscosity_factor; campaigns/VISCOUS_BRANCH.md); every ledger below holds either way.
+///
 /// Kick. Grain i (mass m, drag coefficient c_i) over a half step h, with F the other forces
 /// (contacts, ...) held constant and u = (u_f(y_i), 0):
 ///     v += (F + c_i (u - v)) (h/m) psi1(c_i h/m)            exact solution, drag.hpp

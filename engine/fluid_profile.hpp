@@ -192,6 +192,8 @@ class FluidProfile {
   }
   /// du_f/dy in the slab holding y (the slab-mean shear rate of the profile in use).
   double shear_rate(double y) const;
+  /// The fluid's eta_f (FluidParams::viscosity).
+  double viscosity() const { return viscosity_; }
   /// tau_f(y) = eta_f du_f/dy, slab mean, in the slab holding y.
   double fluid_shear_stress(double y) const { return viscosity_ * shear_rate(y); }
   /// Mean of tau_f over the centred band of width central_band x H:

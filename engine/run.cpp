@@ -265,7 +265,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   const double eta = control_numbers(p).viscosity;
   if (eta <= 0.0) return;
   FluidParams fp;
-  fp.viscosity = eta;
+  fp.viscosity = eta * p.fluid_viscosity_factor;  // J, the drag and the films keep eta
   fp.profile_every = static_cast<int>(p.profile_every);
   fp.profile_memory = static_cast<int>(p.profile_memory);
   fp.n_slabs = static_cast<int>(p.n_slabs);  // 0: FluidParams picks d/3 slabs

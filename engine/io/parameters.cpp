@@ -47,6 +47,9 @@ const std::vector<Row>& rows() {
        &RunParams::archimedes},
       {{"archimedes_phi", "1", "phi of the factor 1/(1 - phi); 0 = local phi(y), the paper's"},
        &RunParams::archimedes_phi},
+      {{"fluid_viscosity_factor", "1",
+        "viscosity of the fluid profile / eta_f of the drag; 1 = the paper's single fluid"},
+       &RunParams::fluid_viscosity_factor},
       {{"alpha", "1", "used only to form K = J + alpha I^2"}, &RunParams::alpha},
       {{"band_margin", "d", "the central band keeps this far from each wall's grain line"},
        &RunParams::band_margin},
@@ -205,6 +208,7 @@ void validate(const RunParams& p) {
   require(p.archimedes == 0 || p.archimedes == 1, "archimedes", "must be 0 or 1");
   require(p.archimedes_phi >= 0.0 && p.archimedes_phi < 1.0, "archimedes_phi",
           "must be in [0, 1) (0: the local phi)");
+  require(p.fluid_viscosity_factor > 0.0, "fluid_viscosity_factor", "must be > 0");
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.dilation_strain >= 0.0 && std::isfinite(p.dilation_strain), "dilation_strain",
           "must be finite and >= 0");

@@ -25,13 +25,15 @@ namespace {
 /// (tests/support/shear_cell.hpp), sheared at gamma_dot in a fluid of viscosity eta, with the
 /// default profile unless told otherwise. The jammed packing is prepared once (dry) and copied.
 struct WetRun : scenes::ShearCell {
-  WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}, bool films = false)
-      : ShearCell(spec(eta, shear_rate, fluid, films), jammed_cell()) {}
+  WetRun(double eta, double shear_rate, FluidParams fluid = FluidParams{}, bool films = false,
+         double fluid_viscosity_factor = 1.0)
+      : ShearCell(spec(eta, shear_rate, fluid, films, fluid_viscosity_factor), jammed_cell()) {}
 
   static scenes::ShearCellSpec spec(double eta, double shear_rate, const FluidParams& fluid,
-                                    bool films) {
+                                    bool films, double fluid_viscosity_factor) {
     scenes::ShearCellSpec c;
     c.viscosity = eta;
+    c.fluid_viscosity_factor = fluid_viscosity_factor;
     c.shear_rate = shear_rate;
     c.fluid = fluid;
     c.films = films;
@@ -126,6 +128,29 @@ TEST(ViscousShear, ViscousPointClosesTheEnergyBalance) {
   EXPECT_LT(std::abs(w.grains()), 1e-2);         // exact per kick, O(dt^2) for the contacts
   EXPECT_LT(std::abs(w.fluid_balance()), 2e-3);  // measured ~1e-4: the one-step lag
   EXPECT_LT(std::abs(w.total()), 2e-2);          // issue 3: within 2 %
+}
+
+TEST(ViscousShear, ViscousPointWithAThickerProfileClosesTheEnergyBalance) {
+  // The profile's viscosity 4 x the drag's (fluid_viscosity_factor, not the paper's model):
+  // the fluid's stress and dissipation follow its own viscosity, the drag keeps eta_f, and
+  // every balance must still close (fluid_coupling.hpp).
+  const double eta = 10.0, rate = 1e-2, factor = 4.0;
+  WetRun run(eta, rate, FluidParams{}, false, factor);
+  EXPECT_DOUBLE_EQ(run.pipeline.fluid->profile().viscosity(), factor * eta);
+  const Window w = steady_window(run, rate, "viscous point, profile 4 x thicker");
+  ASSERT_TRUE(w.finite);
+  EXPECT_LT(w.max_overlap, 0.01);
+  // No-slip at both walls: int eta (du/dy)^2 dy >= eta (V_top - V_bottom)^2 / H (Cauchy-
+  // Schwarz), the affine profile's, so Gamma_fluid must be at least 4 x the paper's bound.
+  const FluidProfile& f = run.pipeline.fluid->profile();
+  const double dv = run.s.walls.top.vx - run.s.walls.bottom.vx;
+  const double window = 0.25 / rate;  // steady_window's measured quarter strain
+  const double affine = factor * eta * dv * dv / f.gap() * run.s.box.lx * window;
+  std::printf("  Gamma_fluid / affine bound: %.3f\n", w.fluid / affine);
+  EXPECT_GT(w.fluid, 0.98 * affine);
+  EXPECT_LT(std::abs(w.grains()), 1e-2);
+  EXPECT_LT(std::abs(w.fluid_balance()), 2e-3);
+  EXPECT_LT(std::abs(w.total()), 2e-2);
 }
 
 TEST(ViscousShear, InertialPointClosesTheEnergyBalance) {

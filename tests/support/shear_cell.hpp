@@ -21,6 +21,7 @@ struct ShearCellSpec {
   bool films = false;                ///< lubrication
   double film_delta = 0.05;          ///< lubrication regularisation [d]
   FluidParams fluid;                 ///< profile settings (its viscosity is set from above)
+  double fluid_viscosity_factor = 1.0;  ///< the profile's viscosity / the drag's (paper: 1)
   double shear_rate = 0.01;
   double pressure_after_start = 1.0;  ///< imposed P once the shear starts (a jump if != 1)
   /// Applied to the loose cell before compression (e.g. to plant an overlap); may be empty.
@@ -59,7 +60,7 @@ struct ShearCell {
     start_shear(s, pipeline, spec.shear_rate);
     if (spec.viscosity > 0.0) {
       FluidParams fluid = spec.fluid;
-      fluid.viscosity = spec.viscosity;
+      fluid.viscosity = spec.viscosity * spec.fluid_viscosity_factor;
       pipeline.fluid = make_fluid_coupling(fluid, DragParams{spec.viscosity}, s);
       if (spec.films) {
         LubricationParams lp;

@@ -332,9 +332,14 @@ TEST(CoupledStep, DryRunIsTheDryStep) {
   cp.seed = 8;
   const LudingParams c = luding_from_restitution(1e4, 0.9, 0.4);
   EXPECT_EQ(make_fluid_coupling(FluidParams{}, DragParams{}, make_shear_cell(cp)), nullptr);
-  EXPECT_THROW(make_fluid_coupling(fluid_params(2.0, 200, 10, 10), DragParams{3.0},
-                                   make_shear_cell(cp)),
+  // A drag needs a profile with a viscosity, though not the drag's own (fluid_coupling.hpp).
+  EXPECT_THROW(make_fluid_coupling(FluidParams{}, DragParams{3.0}, make_shear_cell(cp)),
                std::invalid_argument);
+  EXPECT_EQ(make_fluid_coupling(fluid_params(2.0, 200, 10, 10), DragParams{3.0},
+                                make_shear_cell(cp))
+                ->profile()
+                .viscosity(),
+            2.0);
   auto run = [&](double eta) {
     Scene s = make_shear_cell(cp);
     s.dt = contact_limited_dt(c, cp.d_min, 1.0 / 50);
