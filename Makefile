@@ -15,7 +15,7 @@ build: deps
 	@cmake --build $(BUILD) -j $(JOBS)
 
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE tier_results
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
 	@$(BUILD)/bin/densus_bench

@@ -12,15 +12,25 @@ if(ANALYSIS_SOURCES)
   endforeach()
 endif()
 
-# The fitted constants against the paper's (issue 6 (b), (c); check_constants.sh), on the
-# results that `make figures` wrote. Skipped (exit 77, with a message) when that tier has not
-# been run. constants.paper is in `make test`: it checks the paper tier whenever its results
-# exist. constants.quick is not (`make test` runs -LE tier_results): its collapse test fails
-# at 200 grains (README), and `make test` would have to run the quick tier first (~7 min).
-foreach(tier quick paper)
-  add_test(NAME constants.${tier}
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh
-      ${CMAKE_SOURCE_DIR}/results/${tier}/tables ${tier})
-endforeach()
-set_tests_properties(constants.quick PROPERTIES LABELS tier_results SKIP_RETURN_CODE 77)
+# The fitted constants against the paper's (issue 6 (b), (c); check_constants.sh).
+# quick_tier runs the quick tier of every campaign afresh (scripts/reproduce.sh, ~5 min on 2
+# cores) into the build tree, so that `make test` checks this build's engine and analysis end
+# to end; constants.quick checks its constants. Two of its checks are known to fail, with the
+# reason measured in campaigns/VISCOUS_BRANCH.md: phi_c reads 0.008 low and the families do not
+# collapse, because the viscous points follow phi_c - phi ~ J^0.41 under the paper's
+# Archimedes force. They are strict expected failures (XFAIL; an XPASS fails the test).
+# constants.paper checks results/paper, written by `make figures`, whenever it exists.
+set(QUICK_TIER_RESULTS ${CMAKE_BINARY_DIR}/quick_tier)
+add_test(NAME quick_tier
+  COMMAND sh -c "rm -rf '${QUICK_TIER_RESULTS}' && DENSUS_BIN='${CMAKE_BINARY_DIR}/bin' \
+DENSUS_RESULTS='${QUICK_TIER_RESULTS}' bash '${CMAKE_SOURCE_DIR}/scripts/reproduce.sh' quick 2")
+set_tests_properties(quick_tier PROPERTIES FIXTURES_SETUP quick_tier TIMEOUT 1800
+  LABELS quick_tier)
+add_test(NAME constants.quick
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh ${QUICK_TIER_RESULTS}/quick/tables
+    quick --known-failures=phi_c,collapse)
+set_tests_properties(constants.quick PROPERTIES FIXTURES_REQUIRED quick_tier LABELS quick_tier)
+add_test(NAME constants.paper
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh
+    ${CMAKE_SOURCE_DIR}/results/paper/tables paper)
 set_tests_properties(constants.paper PROPERTIES LABELS paper SKIP_RETURN_CODE 77)

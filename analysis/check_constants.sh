@@ -12,10 +12,30 @@
 #           fit); mu_F and sqrt_K0 are judged through it (they are strongly correlated); the
 #           collapse test passes.
 #   paper:  alpha +- 0.03, phi_c +- 0.002, b +- 0.03, mu_c +- 0.01, mu(K) within 0.01.
+#
+# --known-failures=NAME,...: checks (alpha phi_c b mu_c mu_K collapse) that are known to fail
+# and why is documented (e.g. campaigns/VISCOUS_BRANCH.md): a failure of one prints XFAIL and
+# is not counted; a pass prints XPASS and is counted, so that the list is updated when the
+# physics changes (strict expected failures).
 set -eu
-[ $# -eq 2 ] || { echo "usage: check_constants.sh TABLES quick|paper" >&2; exit 2; }
+usage="usage: check_constants.sh TABLES quick|paper [--known-failures=NAME,...]"
+[ $# -eq 2 ] || [ $# -eq 3 ] || { echo "$usage" >&2; exit 2; }
 tables=$1
 tier=$2
+known=""
+if [ $# -eq 3 ]; then
+  case "$3" in
+    --known-failures=*) known=$(echo "${3#--known-failures=}" | tr ',' ' ') ;;
+    *) echo "$usage" >&2; exit 2 ;;
+  esac
+  for k in $known; do
+    case " alpha phi_c b mu_c mu_K collapse " in
+      *" $k "*) ;;
+      *) echo "check_constants.sh: unknown check '$k' in --known-failures" \
+           "(alpha phi_c b mu_c mu_K collapse)" >&2; exit 2 ;;
+    esac
+  done
+fi
 case "$tier" in
   quick) tol="0.15r 0.005 0.15r 0.02 0.02" ;;
   paper) tol="0.03 0.002 0.03 0.01 0.01" ;;
@@ -29,8 +49,15 @@ for f in constants.tsv curves_K.tsv points_K.tsv collapse.tsv; do
   fi
 done
 
-awk -F'\t' -v tol="$tol" -v tier="$tier" '
+awk -F'\t' -v tol="$tol" -v tier="$tier" -v known="$known" '
+  # One verdict: ok/FAIL, or XFAIL/XPASS for a known failure; returns 1 when it counts.
+  function verdict(name, ok) {
+    if (name in xfail) { tag = ok ? "XPASS" : "XFAIL"; if (!ok) ++xfails; return ok }
+    tag = ok ? "ok  " : "FAIL"; return !ok
+  }
   BEGIN {
+    n_known = split(known, kn, " ")
+    for (k = 1; k <= n_known; ++k) xfail[kn[k]] = 1
     split("alpha phi_c b mu_c", names, " ")
     paper["alpha"] = 0.635; paper["phi_c"] = 0.8139; paper["b"] = 0.412; paper["mu_c"] = 0.277
     paper["mu_F"] = 0.85; paper["sqrt_K0"] = 0.29
@@ -66,18 +93,20 @@ awk -F'\t' -v tol="$tol" -v tier="$tier" '
       bound = rel ? substr(t[k], 1, length(t[k]) - 1) * paper[n] : t[k] + 0
       d = value[n] - paper[n]
       ok = (d <= bound && -d <= bound)
+      fails += verdict(n, ok)
       printf "%s %-8s %.4g +- %.2g  paper %.4g  |difference| %.3g %s %.3g%s\n",
-             ok ? "ok  " : "FAIL", n, value[n], err[n], paper[n], d < 0 ? -d : d,
+             tag, n, value[n], err[n], paper[n], d < 0 ? -d : d,
              ok ? "<=" : ">", bound, rel ? " (" substr(t[k], 1, length(t[k]) - 1) * 100 " %)" : ""
-      fails += !ok
     }
     ok = curve > 1 && worst <= t[5]
+    fails += verdict("mu_K", ok)
     printf "%s mu(K)    fitted curve against the paper'"'"'s over the data (K %.3g-%.3g): max |difference| %.3g at K = %.3g %s %.3g\n",
-           ok ? "ok  " : "FAIL", K_lo, K_hi, worst, worst_K, ok ? "<=" : ">", t[5]
-    fails += !ok
+           tag, K_lo, K_hi, worst, worst_K, ok ? "<=" : ">", t[5]
     ok = collapse == 1
-    printf "%s collapse test in K: %s\n", ok ? "ok  " : "FAIL", ok ? "passes" : "fails (collapse.tsv)"
-    fails += !ok
-    printf "%s tier: %d check(s) failed\n", tier, fails
+    fails += verdict("collapse", ok)
+    printf "%s collapse test in K: %s\n", tag, ok ? "passes" : "fails (collapse.tsv)"
+    printf "%s tier: %d check(s) failed", tier, fails
+    if (n_known) printf ", %d known failure(s) (XFAIL)", xfails
+    printf "\n"
     exit fails > 0
   }' "$tables/constants.tsv" "$tables/points_K.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv"

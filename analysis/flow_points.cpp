@@ -49,23 +49,16 @@ FlowPoints read_flow_points(const std::string& path) {
   return p;
 }
 
-std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, bool keep) {
-  std::vector<std::string> messages;
-  if (p.pressure.size() != p.size() || p.wall_pressure.size() != p.size()) return messages;
-  std::vector<bool> drop(p.size(), false);
-  for (std::size_t r = 0; r < p.size(); ++r) {
-    const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
-    if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
-    drop[r] = !keep;
-    const std::string where = r < p.merged_lines.size() ? p.merged_lines[r]
-                              : r < p.line.size()       ? std::to_string(p.line[r])
-                                                        : "row " + std::to_string(r);
-    messages.push_back(p.source + ":" + where + ": the band's P^p = " +
-                       format_number(p.pressure[r]) + " differs from the wall's load " +
-                       format_number(p.wall_pressure[r]) + " by " +
-                       format_number(std::round(1000.0 * imbalance) / 10.0) +
-                       " %: not a steady flow; " + (keep ? "kept" : "left out of the fits"));
-  }
+namespace {
+/// "12" (the file line), "8,11,35" (merged replicates) or "row 3": where a row came from.
+std::string row_label(const FlowPoints& p, std::size_t r) {
+  return r < p.merged_lines.size() ? p.merged_lines[r]
+         : r < p.line.size()       ? std::to_string(p.line[r])
+                                   : "row " + std::to_string(r);
+}
+
+/// Removes the rows r with drop[r] from every column.
+void drop_rows(FlowPoints& p, const std::vector<bool>& drop) {
   auto filter = [&](auto& v) {
     if (v.size() != drop.size()) return;
     std::size_t k = 0;
@@ -79,6 +72,45 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
   filter(p.line);
   filter(p.merged_lines);
   filter(p.replicate_of);
+}
+}  // namespace
+
+std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, bool keep) {
+  std::vector<std::string> messages;
+  if (p.pressure.size() != p.size() || p.wall_pressure.size() != p.size()) return messages;
+  std::vector<bool> drop(p.size(), false);
+  for (std::size_t r = 0; r < p.size(); ++r) {
+    const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
+    if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
+    drop[r] = !keep;
+    messages.push_back(p.source + ":" + row_label(p, r) + ": the band's P^p = " +
+                       format_number(p.pressure[r]) + " differs from the wall's load " +
+                       format_number(p.wall_pressure[r]) + " by " +
+                       format_number(std::round(1000.0 * imbalance) / 10.0) +
+                       " %: not a steady flow; " + (keep ? "kept" : "left out of the fits"));
+  }
+  drop_rows(p, drop);
+  return messages;
+}
+
+std::vector<bool> beyond_K(const FlowPoints& p, double alpha, double max_K) {
+  std::vector<bool> beyond(p.size());
+  for (std::size_t r = 0; r < p.size(); ++r)
+    beyond[r] = !(p.J[r] + alpha * p.I[r] * p.I[r] <= max_K);
+  return beyond;
+}
+
+std::vector<std::string> points_beyond_K(FlowPoints& p, double alpha, double max_K) {
+  const std::vector<bool> drop = beyond_K(p, alpha, max_K);
+  std::vector<std::string> messages;
+  for (std::size_t r = 0; r < p.size(); ++r)
+    if (drop[r])
+      messages.push_back(p.source + ":" + row_label(p, r) + ": K = J + alpha I^2 = " +
+                         format_number(std::round(1e4 * (p.J[r] + alpha * p.I[r] * p.I[r])) /
+                                       1e4) +
+                         " is beyond the fitted range K <= " +
+                         format_number(max_K) + "; left out of the fits");
+  drop_rows(p, drop);
   return messages;
 }
 
@@ -156,8 +188,7 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
     if (p.line.size() == p.size()) merged.line.push_back(p.line[rows[0]]);
     std::string lines;
     for (std::size_t r : rows)
-      lines += (lines.empty() ? "" : ",") +
-               (p.line.size() == p.size() ? std::to_string(p.line[r]) : "row " + std::to_string(r));
+      lines += (lines.empty() ? "" : ",") + row_label(p, r);  // before merging: file lines
     merged.merged_lines.push_back(lines);
     if (rows.size() < 2) continue;
     auto err = [](const char* name, const MeanAndError& m) {

@@ -45,6 +45,15 @@ struct FlowPoints {
 std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
 inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
 
+/// The fitted range of Eqs. 6-7. They generalise laws found at small I and J (the paper's
+/// refs. daCruz05, BGP11); at large J the viscous branch bends away from b sqrt(J) (Boyer's
+/// phi_c/(1 + sqrt J)) sooner than the inertial one does from b sqrt(alpha) I, so a fit over a
+/// wide K range mixes the two curvatures (campaigns/VISCOUS_BRANCH.md). beyond_K marks the rows
+/// with K = J + alpha I^2 > max_K (or NaN); points_beyond_K removes them, with one
+/// "file:line: ..." message each.
+std::vector<bool> beyond_K(const FlowPoints& points, double alpha, double max_K);
+std::vector<std::string> points_beyond_K(FlowPoints& points, double alpha, double max_K);
+
 /// Replicates: rows of one campaign point run with different seeds, i.e. an equal replicate_of
 /// key or, in a table without one, equal I/J, imposed I and (when the table has it) n_grains,
 /// within a relative 1e-9 (such a table must not mix points that differ in another parameter

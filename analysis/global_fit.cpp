@@ -1,10 +1,13 @@
 #include "analysis/global_fit.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <limits>
 #include <string>
 
 #include "analysis/start_values.hpp"
+#include "analysis/table.hpp"
 
 namespace densus::analysis {
 namespace {
@@ -109,6 +112,43 @@ MasterCurveFit fit_master_curves(const FlowPoints& pts, Scaling scaling,
   if (!options.chi2_only) expect_converged(result.fit);
   result.constants = unpack(scaling, result.fit.params);
   return result;
+}
+
+namespace {
+std::string significant(double x, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, x);
+  return text;
+}
+}  // namespace
+
+std::vector<std::string> keep_fitted_K_range(FlowPoints& points, double max_K,
+                                             const NllsOptions& nlls) {
+  const FlowPoints all = points;
+  std::vector<bool> beyond(all.size(), false);
+  double alpha = fit_master_curves(all, Scaling::K, nlls).constants.alpha;
+  std::vector<std::string> rounds;
+  for (int round = 1; round <= 20; ++round) {
+    const std::vector<bool> next = beyond_K(all, alpha, max_K);
+    rounds.push_back("range K <= " + format_number(max_K) + ", round " +
+                     std::to_string(round) + ": alpha " + significant(alpha, 4));
+    if (round > 1 && next == beyond) {
+      points = all;
+      std::vector<std::string> messages = points_beyond_K(points, alpha, max_K);
+      messages.push_back(rounds.back() + ": the range has settled, " +
+                         std::to_string(points.size()) + " of " + std::to_string(all.size()) +
+                         " points in it");
+      return messages;
+    }
+    beyond = next;
+    FlowPoints kept = all;
+    points_beyond_K(kept, alpha, max_K);
+    alpha = fit_master_curves(kept, Scaling::K, nlls).constants.alpha;
+  }
+  std::string trail;
+  for (const std::string& r : rounds) trail += "\n  " + r;
+  throw std::runtime_error("fitted range K <= " + format_number(max_K) +
+                           ": the range does not settle in 20 rounds:" + trail);
 }
 
 }  // namespace densus::analysis

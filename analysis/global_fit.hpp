@@ -8,6 +8,7 @@
 // test compares (collapse.hpp): J alone (the viscous scaling, alpha = 0) or I alone
 // (the inertial scaling K = I^2; alpha is then not identifiable apart from b and sqrt_K0,
 // which absorb it: phi = phi_c - b' I is the dry granular law).
+#include <string>
 #include <vector>
 
 #include "analysis/flow_points.hpp"
@@ -43,5 +44,13 @@ MasterCurveFit fit_master_curves(const FlowPoints& points, Scaling scaling = Sca
 
 /// The control number of every point under the fit's scaling.
 std::vector<double> control_numbers(const MasterCurveFit& fit, const FlowPoints& points);
+
+/// Restricts the points to the fitted range K = J + alpha I^2 <= max_K (flow_points.hpp's
+/// beyond_K), alpha from a K fit of the points kept: starting from all of them, re-selected with
+/// each new alpha until the kept set repeats (the range and its alpha agree). Returns one
+/// message per point left out and one for the settled range; throws std::runtime_error when it
+/// does not settle in 20 rounds, and the fits' errors when a round cannot be fitted.
+std::vector<std::string> keep_fitted_K_range(FlowPoints& points, double max_K,
+                                             const NllsOptions& options = {});
 
 }  // namespace densus::analysis

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # make figures: every campaign in one tier, then the tables, the fits and the figures.
-#   scripts/reproduce.sh TIER JOBS      (TIER: quick or paper; DENSUS_BIN: the executables)
+#   scripts/reproduce.sh TIER JOBS      (TIER: quick or paper; DENSUS_BIN: the executables;
+#                                        DENSUS_RESULTS: the results root, default results/)
 # Results: results/<tier>/<campaign>/<tier>/ (runs), results/<tier>/tables/ (TSV tables and
 # fits), results/<tier>/figures/ (PDF, PNG, report.md). Every step stops on the first error.
 set -euo pipefail
@@ -8,7 +9,7 @@ tier=${1:-paper}
 jobs=${2:-$(nproc)}
 top=$(cd "$(dirname "$0")/.." && pwd)
 bin=${DENSUS_BIN:-$top/build/bin}  # the executables (another build: DENSUS_BIN=.../bin)
-out=$top/results/$tier
+out=${DENSUS_RESULTS:-$top/results}/$tier
 tables=$out/tables
 start=$(date +%s)
 mkdir -p "$tables"

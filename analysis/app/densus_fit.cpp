@@ -56,7 +56,10 @@ const char* const usage =
     "  --require-collapse       exit with status 3 if the collapse test fails\n"
     "  --max-imbalance X        leave out points whose band pressure is off the wall's load\n"
     "                           by more than X (relative; default 0.1; flow_points.hpp)\n"
-    "  --keep-unbalanced        keep those points in the fits (still reported)\n";
+    "  --keep-unbalanced        keep those points in the fits (still reported)\n"
+    "  --max-K X                fit Eqs. 6-7 (and all else) only where K = J + alpha I^2 <= X,\n"
+    "                           alpha the fit's own: the range is re-selected with each new\n"
+    "                           alpha until it settles (default: every point)\n";
 
 struct Options {
   std::string points, out, dissipation;
@@ -64,6 +67,7 @@ struct Options {
   bool dissipation_alpha_free = false, divergence_phi_c_free = false, require_collapse = false;
   double max_imbalance = da::kPressureImbalance;
   bool keep_unbalanced = false;
+  double max_K = 0.0;  ///< 0: no range
   da::NllsOptions nlls;
   da::CollapseCriterion criterion;
 };
@@ -114,6 +118,8 @@ Options parse_options(int argc, char** argv) {
       o.divergence_phi_c_free = fixed_or_free(flag, v);
     else if (flag == "--max-imbalance")
       o.max_imbalance = number_arg(flag, v);
+    else if (flag == "--max-K")
+      o.max_K = number_arg(flag, v);
     else if (flag == "--max-spread")
       o.criterion.max_spread_chi2_red = number_arg(flag, v);
     else if (flag == "--max-chi2-red")
@@ -212,6 +218,12 @@ int run(const Options& o) {
   for (const std::string& m : da::unbalanced_points(points, o.max_imbalance, o.keep_unbalanced)) {
     std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
     notes.push_back(m);
+  }
+  if (o.max_K > 0.0) {
+    for (const std::string& m : da::keep_fitted_K_range(points, o.max_K, o.nlls)) {
+      std::fprintf(stderr, "densus_fit: %s\n", m.c_str());
+      notes.push_back(m);
+    }
   }
   const std::size_t n_families = da::group_families(points.I_over_J).size();
   std::printf("densus_fit: %zu points in %zu I/J families from %s\n", points.size(), n_families,

@@ -2,6 +2,7 @@
 // noise with stated errors (fixed seeds). The constants are our own choice, not the paper's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -168,6 +169,48 @@ TEST(GlobalFit, StartingValuesComeFromTheDataForOtherConstants) {
 }
 
 // ---------------------------------------------------------------- collapse test
+
+// ---------------------------------------------------------------- fitted range of K
+
+/// The truth up to K_bend; beyond it the viscous families (I/J <= 1) bend below b sqrt(K), as
+/// Boyer's phi_c/(1 + sqrt J) does, while the inertial ones keep the law.
+Law bending_viscous_law(const da::RheologyConstants& c, double K_bend) {
+  return [c, K_bend](std::size_t f, double I, double J) {
+    const double K = da::K_number(c.alpha, I, J);
+    double phi = da::phi_of_K(c, K);
+    if (families_I_over_J[f] <= 1.0 && K > K_bend) phi -= 0.5 * (K - K_bend);
+    return std::pair{phi, da::mu_of_K(c, K)};
+  };
+}
+
+TEST(KRange, FittedRangeRecoversTheLawWhereItHolds) {
+  const double K_bend = 0.02;
+  const da::FlowPoints all = make_points(bending_viscous_law(truth, K_bend), 21);
+  // Over every point the bend biases the fit and breaks the collapse.
+  const da::MasterCurveFit wide = da::fit_master_curves(all);
+  EXPECT_GT(wide.fit.chi2_red, 3.0);
+  // Restricted to K <= K_bend, with the range's own alpha, the truth is recovered.
+  da::FlowPoints p = all;
+  const std::vector<std::string> messages = da::keep_fitted_K_range(p, K_bend);
+  ASSERT_FALSE(messages.empty());
+  EXPECT_NE(messages.back().find("settled"), std::string::npos) << messages.back();
+  EXPECT_EQ(messages.size() - 1, all.size() - p.size());  // one message per point left out
+  EXPECT_LT(p.size(), all.size());
+  const da::MasterCurveFit g = da::fit_master_curves(p);
+  for (const auto& name : da::rheology_constant_names())
+    EXPECT_LT(std::abs(g.fit.value(name) - truth_of(name)), 3.0 * g.fit.stderr_of(name))
+        << name << " = " << g.fit.value(name) << " +- " << g.fit.stderr_of(name);
+  EXPECT_LT(g.fit.chi2_red, 2.0);
+  std::printf("all %zu points: alpha %.3f, chi2_red %.1f; K <= %g: %zu points, alpha %.3f +- "
+              "%.3f (truth %.3f), chi2_red %.2f\n",
+              all.size(), wide.constants.alpha, wide.fit.chi2_red, K_bend, p.size(),
+              g.constants.alpha, g.fit.stderr_of("alpha"), truth.alpha, g.fit.chi2_red);
+  // The range is self-consistent: every point kept has K <= K_bend with the fitted alpha, and
+  // every point left out has K > K_bend.
+  const std::vector<bool> beyond = da::beyond_K(all, g.constants.alpha, K_bend);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(beyond.begin(), beyond.end(), false)), p.size());
+  EXPECT_TRUE(da::test_collapse(p, g).pass);
+}
 
 TEST(Collapse, PassesForCollapsingData) {
   const da::FlowPoints p = make_points(collapsing_law(truth), 2);
