@@ -17,8 +17,9 @@ endif()
 # cores) into the build tree, so that `make test` checks this build's engine and analysis end
 # to end; constants.quick checks its constants. Two of its checks are known to fail, with the
 # reason measured in campaigns/VISCOUS_BRANCH.md: phi_c reads 0.008 low and the families do not
-# collapse, because the viscous points follow phi_c - phi ~ J^0.41 under the paper's
-# Archimedes force. They are strict expected failures (XFAIL; an XPASS fails the test).
+# collapse. The viscous points at large K bend away from the sqrt(K) law (fitted at K <= 0.02,
+# phi_c is the paper's), and the paper's local Archimedes factor does not collapse them even
+# there. They are strict expected failures (XFAIL; an XPASS fails the test).
 # constants.paper checks results/paper, written by `make figures`, whenever it exists.
 set(QUICK_TIER_RESULTS ${CMAKE_BINARY_DIR}/quick_tier)
 add_test(NAME quick_tier

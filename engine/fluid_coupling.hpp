@@ -18,8 +18,9 @@
 ///
 /// Viscosities. The paper has one fluid: FluidParams::viscosity (the profile's stress) equals
 /// DragParams::viscosity (the drag's eta_f). They may differ, to separate the fluid's own
-/// stress and screening length sqrt(eta_f (1 - phi)/(3 pi n)) from the drag (RunParams key
-/// fluid_viscosity_factor; campaigns/VISCOUS_BRANCH.md); every ledger below holds either way.
+/// stress and its screening length sqrt(eta_profile / (n c)), n grains per area, from the drag
+/// (RunParams key fluid_viscosity_factor; campaigns/VISCOUS_BRANCH.md); every ledger below
+/// holds either way.
 ///
 /// Kick. Grain i (mass m, drag coefficient c_i) over a half step h, with F the other forces
 /// (contacts, ...) held constant and u = (u_f(y_i), 0):
