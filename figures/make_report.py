@@ -5,7 +5,8 @@
 
 Called by figures/make_figures.sh after the figures are drawn and every input is checked.
 It shows at a glance whether the reproduction holds: a verdict line; the paper's constants
-beside ours with errors and the difference in units of the combined error; the collapse test;
+beside ours with errors and the difference in units of the combined error (and, when
+INDIR/small_K/ holds densus_fit --max-K tables, the same at small K); the collapse test;
 the other fits; every figure with its caption; the tier, wall-clock time, commit and date
 (INDIR/meta.tsv); and the inputs it was made from. The paper's values below are the only
 place outside figures/paper_reference.gp where they appear, as the reference to compare with.
@@ -249,6 +250,28 @@ def main(argv):
     diag = [(k, const.get(k, (math.nan, 0))[0]) for k in
             ("chi2_red", "dof", "n_points", "covariance_scale")]
     d.p(", ".join(f"{k} = {g(v, 4)}" for k, v in diag) + ".", "Fit quality:")
+
+    small = ind(os.path.join("small_K", "constants.tsv"))
+    if os.path.exists(small) and os.path.exists(ind(os.path.join("small_K", "collapse.tsv"))):
+        s_comments = read_table(small)[0]
+        s_const = named_values(small)
+        s_coll = {r["name"]: float(r["value"]) for r in
+                  read_table(ind(os.path.join("small_K", "collapse.tsv")))[2] if "value" in r}
+        d.h(2, "The same fit at small K only (densus_fit --max-K)")
+        srow = []
+        for key, sym, pv, pe in PAPER:
+            v, e = s_const[key]
+            z = (v - pv) / math.hypot(e, pe)
+            srow.append([sym, pm(pv, pe), pm(v, e), f"{z:+.1f}", mark(z)])
+        d.table(["constant", "paper", "densus, small K", "(densus − paper) / combined error",
+                 ""], srow)
+        settled = next((c for c in s_comments if "range has settled" in c), "")
+        d.p(f"{settled}; χ²_red = {g(s_const.get('chi2_red', (math.nan,))[0])}, "
+            f"spread between families χ²_red = {g(s_coll.get('spread_chi2_red'))}, collapse "
+            f"{'PASS' if s_coll.get('pass', 0) == 1 else 'FAIL'}. Eqs. 6-7 generalise small-I and "
+            "small-J laws; the verdict above fits every point (campaigns/VISCOUS_BRANCH.md). "
+            "μ_F and √K₀, the large-K end of Eq. 7, are barely constrained here.",
+            "Range:")
 
     d.h(2, "Collapse in K")
     verdict = next((c for c in coll_comments if c.startswith(("PASS", "FAIL"))), None)

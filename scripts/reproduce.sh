@@ -41,6 +41,14 @@ echo "== tables"
 echo "== fits"
 "$bin/densus_fit" --points "$tables/points.tsv" --dissipation "$tables/points_fig1.tsv" \
   --fraction frac_drag --fraction frac_lubrication --fraction frac_fluid --out "$tables"
+# The same fit where Eqs. 6-7 are meant to hold, K <= 0.02 (densus_fit --max-K; the report
+# shows it beside the fit of every point). Too few points in range is not an error here.
+small_K=0.02
+rm -rf "$tables/small_K"
+"$bin/densus_fit" --points "$tables/points.tsv" --max-K $small_K --out "$tables/small_K" \
+  > "$tables/small_K.log" 2>&1 ||
+  echo "reproduce: no fit at K <= $small_K (see $tables/small_K.log); the report leaves it out"
+
 
 # The Fig. 1 schematic: the configuration and profile of the first Fig. 1 point.
 first=$(results_of fig1 | head -n 1)
