@@ -189,6 +189,18 @@ class Doc:
         return "\n".join(out)
 
 
+def against_paper(const):
+    """Table rows of the six constants beside the paper's, and their differences in combined
+    standard errors."""
+    rows, zs = [], []
+    for key, sym, pv, pe in PAPER:
+        v, e = const[key]
+        z = (v - pv) / math.hypot(e, pe)
+        zs.append(z)
+        rows.append([sym, pm(pv, pe), pm(v, e), f"{z:+.1f}", mark(z)])
+    return rows, zs
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--indir", required=True)
@@ -215,12 +227,7 @@ def main(argv):
         provenance.append([f, len(rows), comments[0] if comments else ""])
 
     # Constants against the paper.
-    crow, zs = [], []
-    for key, sym, pv, pe in PAPER:
-        v, e = const[key]
-        z = (v - pv) / math.hypot(e, pe)
-        zs.append(z)
-        crow.append([sym, pm(pv, pe), pm(v, e), f"{z:+.1f}", mark(z)])
+    crow, zs = against_paper(const)
     n_ok = sum(abs(z) <= 2 for z in zs)
     collapse_pass = coll.get("pass", 0) == 1
     holds = n_ok == len(PAPER) and collapse_pass
@@ -258,11 +265,7 @@ def main(argv):
         s_coll = {r["name"]: float(r["value"]) for r in
                   read_table(ind(os.path.join("small_K", "collapse.tsv")))[2] if "value" in r}
         d.h(2, "The same fit at small K only (densus_fit --max-K)")
-        srow = []
-        for key, sym, pv, pe in PAPER:
-            v, e = s_const[key]
-            z = (v - pv) / math.hypot(e, pe)
-            srow.append([sym, pm(pv, pe), pm(v, e), f"{z:+.1f}", mark(z)])
+        srow = against_paper(s_const)[0]
         d.table(["constant", "paper", "densus, small K", "(densus − paper) / combined error",
                  ""], srow)
         settled = next((c for c in s_comments if "range has settled" in c), "")

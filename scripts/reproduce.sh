@@ -49,7 +49,6 @@ rm -rf "$tables/small_K"
   > "$tables/small_K.log" 2>&1 ||
   echo "reproduce: no fit at K <= $small_K (see $tables/small_K.log); the report leaves it out"
 
-
 # The Fig. 1 schematic: the configuration and profile of the first Fig. 1 point.
 first=$(results_of fig1 | head -n 1)
 "$bin/densus_snapshot" "${first%.h5}.state.h5" "$first" "$tables"

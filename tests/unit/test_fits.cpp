@@ -168,8 +168,6 @@ TEST(GlobalFit, StartingValuesComeFromTheDataForOtherConstants) {
   EXPECT_LT(std::abs(g.constants.sqrt_K0 - other.sqrt_K0), 3.0 * g.fit.stderr_of("sqrt_K0"));
 }
 
-// ---------------------------------------------------------------- collapse test
-
 // ---------------------------------------------------------------- fitted range of K
 
 /// The truth up to K_bend; beyond it the viscous families (I/J <= 1) bend below b sqrt(K), as
@@ -211,6 +209,8 @@ TEST(KRange, FittedRangeRecoversTheLawWhereItHolds) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(beyond.begin(), beyond.end(), false)), p.size());
   EXPECT_TRUE(da::test_collapse(p, g).pass);
 }
+
+// ---------------------------------------------------------------- collapse test
 
 TEST(Collapse, PassesForCollapsingData) {
   const da::FlowPoints p = make_points(collapsing_law(truth), 2);
