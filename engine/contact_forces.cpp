@@ -225,9 +225,11 @@ double ContactForces::evaluate(Scene& s) {
                                                    out,
                                                    c == 0 ? &pairs_ : &chunk.pairs);
       }
-      // The owner of each grain adds the far forces on it, chunks in order.
+      // The owner of each grain adds the far forces on it, chunks in order: iteration d runs on
+      // thread d (schedule(static, 1) from d = 0), which evaluated chunk d and holds its grains'
+      // forces in its cache. Chunk 0 has no far forces from before it.
 #pragma omp for schedule(static, 1)
-      for (std::size_t d = 1; d < t; ++d)
+      for (std::size_t d = 0; d < t; ++d)
         for (std::size_t c = 0; c < d; ++c)
           for (const FarForce& e : chunks_[c].far)
             if (e.j >= grain[d] && e.j < grain[d + 1]) {
