@@ -5,6 +5,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "analysis/rheology.hpp"
 #include "analysis/table.hpp"
 
 namespace densus::analysis {
@@ -56,8 +57,8 @@ std::string row_label(const FlowPoints& p, std::size_t r) {
          : r < p.line.size()       ? std::to_string(p.line[r])
                                    : "row " + std::to_string(r);
 }
+}  // namespace
 
-/// Removes the rows r with drop[r] from every column.
 void drop_rows(FlowPoints& p, const std::vector<bool>& drop) {
   auto filter = [&](auto& v) {
     if (v.size() != drop.size()) return;
@@ -73,7 +74,6 @@ void drop_rows(FlowPoints& p, const std::vector<bool>& drop) {
   filter(p.merged_lines);
   filter(p.replicate_of);
 }
-}  // namespace
 
 std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, bool keep) {
   std::vector<std::string> messages;
@@ -96,7 +96,7 @@ std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, 
 std::vector<bool> beyond_K(const FlowPoints& p, double alpha, double max_K) {
   std::vector<bool> beyond(p.size());
   for (std::size_t r = 0; r < p.size(); ++r)
-    beyond[r] = !(p.J[r] + alpha * p.I[r] * p.I[r] <= max_K);
+    beyond[r] = !(K_number(alpha, p.I[r], p.J[r]) <= max_K);
   return beyond;
 }
 
@@ -106,8 +106,7 @@ std::vector<std::string> points_beyond_K(FlowPoints& p, double alpha, double max
   for (std::size_t r = 0; r < p.size(); ++r)
     if (drop[r])
       messages.push_back(p.source + ":" + row_label(p, r) + ": K = J + alpha I^2 = " +
-                         format_number(std::round(1e4 * (p.J[r] + alpha * p.I[r] * p.I[r])) /
-                                       1e4) +
+                         format_number(std::round(1e4 * K_number(alpha, p.I[r], p.J[r])) / 1e4) +
                          " is beyond the fitted range K <= " +
                          format_number(max_K) + "; left out of the fits");
   drop_rows(p, drop);

@@ -53,6 +53,8 @@ inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
 /// "file:line: ..." message each.
 std::vector<bool> beyond_K(const FlowPoints& points, double alpha, double max_K);
 std::vector<std::string> points_beyond_K(FlowPoints& points, double alpha, double max_K);
+/// Removes the rows r with drop[r] from every column (drop has one entry per row).
+void drop_rows(FlowPoints& points, const std::vector<bool>& drop);
 
 /// Replicates: rows of one campaign point run with different seeds, i.e. an equal replicate_of
 /// key or, in a table without one, equal I/J, imposed I and (when the table has it) n_grains,

@@ -142,7 +142,7 @@ std::vector<std::string> keep_fitted_K_range(FlowPoints& points, double max_K,
     }
     beyond = next;
     FlowPoints kept = all;
-    points_beyond_K(kept, alpha, max_K);
+    drop_rows(kept, beyond);
     alpha = fit_master_curves(kept, Scaling::K, nlls).constants.alpha;
   }
   std::string trail;
