@@ -13,7 +13,7 @@ if(ANALYSIS_SOURCES)
 endif()
 
 # The fitted constants against the paper's (issue 6 (b), (c); check_constants.sh).
-# quick_tier runs the quick tier of every campaign afresh (scripts/reproduce.sh, ~5 min on 2
+# quick_tier runs the quick tier of every campaign afresh (scripts/reproduce.sh, 5-7 min on 2
 # cores) into the build tree, so that `make test` checks this build's engine and analysis end
 # to end; constants.quick checks its constants. Two of its checks are known to fail, with the
 # reason measured in campaigns/VISCOUS_BRANCH.md: phi_c reads 0.008 low and the families do not
