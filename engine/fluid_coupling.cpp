@@ -35,6 +35,7 @@ FluidCoupling::FluidCoupling(const FluidParams& fluid, const DragParams& drag, c
 }
 
 void FluidCoupling::sync_walls(const Scene& s) {
+  flush_held();  // their heights are relative to the walls
   const Walls& w = s.walls;
   profile_.set_walls(w.bottom.y, w.top.y, w.bottom.vx, w.top.vx);
   cache_profile();
@@ -47,6 +48,10 @@ std::map<std::string, std::vector<double>> FluidCoupling::state() const {
   out["phi"] = phi_;
   out["c"] = grain_.c;
   out["meta"] = {double(steps_since_refresh_), double(capped_)};
+  std::vector<double>& held = out["held"];  // t, u, impulse of every grain; empty if none
+  if (has_held_)
+    for (const auto* v : {&held_.t, &held_.u, &held_.impulse})
+      held.insert(held.end(), v->begin(), v->end());
   return out;
 }
 
@@ -66,10 +71,24 @@ void FluidCoupling::restore(const std::map<std::string, std::vector<double>>& st
   steps_since_refresh_ = static_cast<int>(meta->second[0]);
   capped_ = static_cast<int>(meta->second[1]);
   h_ = -1.0;  // kick coefficients follow from the c_i at the next kick
+  has_held_ = false;
   sync_walls(s);
+  const auto held = state.find("held");  // absent in checkpoints that predate held deposits
+  held_inv_dt_ = 1.0 / s.dt;
+  const std::size_t n = grain_.c.size();
+  if (held != state.end() && !held->second.empty()) {
+    if (held->second.size() != 3 * n)
+      throw std::invalid_argument("FluidCoupling::restore: held deposits of another cell");
+    const double* h = held->second.data();
+    held_.t.assign(h, h + n);
+    held_.u.assign(h + n, h + 2 * n);
+    held_.impulse.assign(h + 2 * n, h + 3 * n);
+    has_held_ = true;
+  }
 }
 
 void FluidCoupling::reset_to_couette() {
+  has_held_ = false;
   profile_.reset_to_couette();
   cache_profile();
 }
@@ -83,6 +102,7 @@ void FluidCoupling::cache_profile() {
 }
 
 void FluidCoupling::refresh(const Scene& s) {
+  flush_held();  // made with the c_i of their kick
   const Particles& p = s.particles;
   if (p.bulk_begin != first_ || p.bulk_end != last_)
     throw std::logic_error("FluidCoupling: the bulk grains changed after construction");
@@ -121,6 +141,17 @@ void FluidCoupling::refresh(const Scene& s) {
         drag_coefficient(drag_, 2.0 * p.radius[i], phi_[profile_.slab_of(p.y[i])]);
   h_ = -1.0;  // kick coefficients are recomputed at the next kick
   steps_since_refresh_ = 0;
+}
+
+void FluidCoupling::flush_held() {
+  if (!has_held_) return;
+  const KickRecord& r = held_;
+  for (std::size_t a = 0; a < r.t.size(); ++a) {
+    const int slab = std::min(static_cast<int>(r.t[a]), profile_.n_slabs() - 1);
+    profile_.deposit_at(slab, r.t[a] - slab, r.impulse[a] * held_inv_dt_, 0.5 * grain_.c[a],
+                        r.u[a]);
+  }
+  has_held_ = false;
 }
 
 void FluidCoupling::GrainKicks::resize(std::size_t n) {
@@ -210,7 +241,7 @@ DENSUS_SIMD_CLONES void drag_kick(
 }  // namespace
 
 template <bool Record>
-void FluidCoupling::kick_grains(Scene& s) {
+void FluidCoupling::kick_grains(Scene& s, KickRole role) {
   Particles& p = s.particles;
   const Forces& f = s.forces;
   const std::size_t n = last_ - first_, b = first_;
@@ -224,18 +255,39 @@ void FluidCoupling::kick_grains(Scene& s) {
                     g.d_slip.data(), g.d_cross.data(), g.d_force.data(), r.t.data(),
                     r.u.data(), r.impulse.data(), r.dissipated.data());
   if constexpr (Record) {
-    // The sums and deposits in grain order, as one loop would add them.
+    // The sums in grain order, as one loop would add them.
     const double inv_dt = 1.0 / s.dt;
     double dissipated = 0.0, work = 0.0, impulse = 0.0;
     for (std::size_t a = 0; a < n; ++a) {
-      const double jx = r.impulse[a], u = r.u[a];
+      const double jx = r.impulse[a];
       dissipated += r.dissipated[a];
       impulse += jx;
-      work += u * jx;
-      // The step's mean force J/dt at the grain's height, with its share of d(J/dt)/du: two
-      // recorded half kicks per step, each c h/dt = c/2 for the slow response (see the header).
-      const int slab = at.slab(r.t[a]);
-      profile_.deposit_at(slab, r.t[a] - slab, jx * inv_dt, 0.5 * g.c[a], u);
+      work += r.u[a] * jx;
+    }
+    // Deposits: the step's mean force J/dt at the grain's height, with its share of d(J/dt)/du:
+    // two recorded half kicks per step, each c h/dt = c/2 for the slow response (see the
+    // header). The closing kick's are held; the opening kick makes them with its own.
+    if (role == KickRole::closing) {
+      flush_held();  // (none in a step: the opening kick made them)
+      std::swap(held_, record_);
+      held_inv_dt_ = inv_dt;
+      has_held_ = true;
+    } else {
+      for (std::size_t a = 0; a < n; ++a) {
+        const double t = r.t[a], u = r.u[a], f = r.impulse[a] * inv_dt, half_c = 0.5 * g.c[a];
+        const int slab = at.slab(t);
+        if (has_held_ && held_.t[a] == t && held_.u[a] == u) {  // the same deposit point
+          profile_.deposit_at(slab, t - slab, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
+        } else {
+          if (has_held_) {
+            const int held_slab = at.slab(held_.t[a]);
+            profile_.deposit_at(held_slab, held_.t[a] - held_slab,
+                                held_.impulse[a] * held_inv_dt_, half_c, held_.u[a]);
+          }
+          profile_.deposit_at(slab, t - slab, f, half_c, u);
+        }
+      }
+      has_held_ = false;
     }
     sum_dissipated_ += dissipated;
     sum_work_ += work;
@@ -243,12 +295,12 @@ void FluidCoupling::kick_grains(Scene& s) {
   }
 }
 
-void FluidCoupling::kick(Scene& s, double h, bool record) {
+void FluidCoupling::kick(Scene& s, double h, KickRole role) {
   if (h != h_) set_half_step(s, h);
-  if (record)
-    kick_grains<true>(s);
+  if (role == KickRole::predictor)
+    kick_grains<false>(s, role);
   else
-    kick_grains<false>(s);
+    kick_grains<true>(s, role);
 }
 
 void FluidCoupling::end_step(const Scene& s) {
@@ -256,8 +308,10 @@ void FluidCoupling::end_step(const Scene& s) {
   to_grain_power_ = sum_work_ / s.dt;
   step_impulse_x_ = sum_impulse_;
   sum_dissipated_ = sum_work_ = sum_impulse_ = 0.0;
+  const bool refresh_due = ++steps_since_refresh_ >= refresh_every_;
+  if (profile_.solves_at_end_step() || refresh_due) flush_held();
   if (profile_.end_step()) cache_profile();
-  if (++steps_since_refresh_ >= refresh_every_) refresh(s);
+  if (refresh_due) refresh(s);
 }
 
 double FluidCoupling::wall_power(const Scene& s) const {

@@ -38,8 +38,19 @@
 /// grains receive from the fluid, the fluid loses (its walls supply the loads of the solve,
 /// tau_top - tau_bottom = sum_k Q_k: the deposits, plus with semi_implicit their linearised
 /// response to the new profile; test MomentumGivenToTheGrainsIsTakenFromTheFluid replays it
-/// kick by kick). The predictor kick is discarded by the integrator and deposits nothing. The y-impulse of the drag is not deposited: the x-averaged fluid has no
-/// y-momentum equation (its pressure takes the y-balance), as in the Supplemental Material.
+/// kick by kick). The predictor kick is discarded by the integrator and deposits nothing. The
+/// y-impulse of the drag is not deposited: the x-averaged fluid has no y-momentum equation
+/// (its pressure takes the y-balance), as in the Supplemental Material.
+///
+/// One deposit a step. A step's closing kick and the next step's opening kick act at the same
+/// heights with the same u_f and c_i unless the step's end solves a profile or refreshes the
+/// c_i. So the closing kick's deposits are held, and the opening kick deposits each grain's two
+/// impulses as one (the same loads up to round-off: one scatter into the node sums instead of
+/// two, ~12 % of a wet step at 1000 grains). Held deposits are flushed, as two separate ones
+/// would be, before anything that changes what they depend on: a solve or a refresh at
+/// end_step, sync_walls, and a grain whose height or u_f differ at the opening kick. With a
+/// solve every step (the default) nothing is ever merged and the bits are those of two
+/// deposits. Held deposits are part of state(), so a resumed run merges as the original did.
 ///
 /// Local volume fraction phi(y). On the profile's slabs (n_slabs across the gap between the
 /// wall-grain centre lines), the solid area of slab j is the exact area of every disk inside
@@ -62,12 +73,13 @@
 ///     dissipated_power = L_x int eta_f (du/dy)^2 dy                 Gamma_fluid
 /// The grains' balance is exact per kick (measured: 1e-5-1e-4 of the injected power in a
 /// sheared suspension at I = 10^-2, the contacts' O(dt^2) included; the contacts alone close
-/// to ~1e-4 at any I since their springs' truncation and release are counted, contact_luding.hpp). The fluid's balance, wall_power =
-/// dissipated_power + to_grain_power, is exact for a solved profile against the loads it was
-/// solved with, and, since the loads use the interpolation weights, against the power the
-/// grains receive at their own heights (fluid_profile.hpp): no slab-discretisation error at
-/// any slab width. What remains is that the loads are last step's forces, linearised: with the
-/// default profile (semi-implicit, solved every step, memory 1) the fluid's balance closes to
+/// to ~1e-4 at any I since their springs' truncation and release are counted,
+/// contact_luding.hpp). The fluid's balance, wall_power = dissipated_power + to_grain_power,
+/// is exact for a solved profile against the loads it was solved with, and, since the loads
+/// use the interpolation weights, against the power the grains receive at their own heights
+/// (fluid_profile.hpp): no slab-discretisation error at any slab width. What remains is that
+/// the loads are last step's forces, linearised: with the default profile (semi-implicit,
+/// solved every step, memory 1) the fluid's balance closes to
 /// ~1e-4 of the injected power, from slabs of d to d/6 (test_viscous_shear.cpp; the earlier
 /// slab-centre version missed by 2-7 % with slabs of d, 1 % with d/3).
 ///
@@ -119,11 +131,17 @@ class FluidCoupling {
   FluidCoupling(const FluidParams& fluid, const DragParams& drag, const Scene& s,
                 int refresh_every = 0);
 
-  /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities.
+  /// Which half kick of the velocity-Verlet step (integrator.hpp): the opening and closing
+  /// kicks are the trajectory's and are recorded; the predictor's is discarded.
+  enum class KickRole { opening, predictor, closing };
+
+  /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities (after
+  /// flushing held deposits).
   void sync_walls(const Scene& s);
-  /// Translational half kick of the bulk grains over h with the exact drag (see above). With
-  /// record, adds J, D and u J to the step ledger and deposits J/dt into the profile.
-  void kick(Scene& s, double h, bool record);
+  /// Translational half kick of the bulk grains over h with the exact drag (see above). A
+  /// recorded kick adds J, D and u J to the step ledger and deposits J/dt into the profile
+  /// (the closing kick's are held for the next opening kick, see "One deposit a step").
+  void kick(Scene& s, double h, KickRole role);
   /// Ends the step: closes the ledger (powers over s.dt), advances the profile, and refreshes
   /// phi and the c_i every refresh_every steps.
   void end_step(const Scene& s);
@@ -146,13 +164,13 @@ class FluidCoupling {
 
   const FluidProfile& profile() const { return profile_; }
   /// What the coupling carries from step to step (the profile's state, phi, the c_i and their
-  /// refresh clock), as named vectors for a checkpoint.
+  /// refresh clock, the held deposits), as named vectors for a checkpoint.
   std::map<std::string, std::vector<double>> state() const;
   /// Restores state() on a coupling built for the same scene; the next steps are then
   /// bit-identical to the saved run's. Throws std::invalid_argument on a mismatch.
   void restore(const std::map<std::string, std::vector<double>>& state, const Scene& s);
-  /// Drops the profile's memory: u_f becomes linear Couette (e.g. when a run continues from
-  /// another point).
+  /// Drops the profile's memory and the deposits not yet solved, held ones included: u_f
+  /// becomes linear Couette (e.g. when a run continues from another point).
   void reset_to_couette();
   /// Preparation only (run protocol, dilation_strain): with on, the drag's vertical slip is
   /// taken against the affine dilation of the cell, u_y = v_y^top (y - y_bottom)/H, instead of
@@ -185,7 +203,9 @@ class FluidCoupling {
   /// Recomputes every grain's kick coefficients from its c for a half kick of h.
   void set_half_step(const Scene& s, double h);
   template <bool Record>
-  void kick_grains(Scene& s);
+  void kick_grains(Scene& s, KickRole role);
+  /// Deposits the held kick of each grain as a kick of its own, and holds none.
+  void flush_held();
   /// Copies u_f at the nodes and the slab geometry for the kicks (after any profile change).
   void cache_profile();
 
@@ -196,6 +216,9 @@ class FluidCoupling {
   std::vector<double> phi_;
   GrainKicks grain_;
   KickRecord record_;  ///< scratch of a recorded kick
+  KickRecord held_;  ///< the last closing kick's record, its deposits not yet made
+  bool has_held_ = false;
+  double held_inv_dt_ = 0.0;  ///< 1/dt of that kick
   std::vector<double> node_u_;  ///< u_f at the profile's nodes, from cache_profile()
   double y_bottom_ = 0.0, slabs_per_height_ = 0.0;
   bool follow_dilation_ = false;

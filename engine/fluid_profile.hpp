@@ -174,6 +174,8 @@ class FluidProfile {
   /// Ends one step of deposits; every profile_every-th call solves a new profile, pushes it
   /// into the memory and returns true.
   bool end_step();
+  /// Whether the next end_step() solves.
+  bool solves_at_end_step() const { return pending_steps_ + 1 >= every_; }
   /// Refills the memory with zero deviations: the profile in use becomes linear Couette
   /// (e.g. when a run continues from another point). Pending deposits are dropped.
   void reset_to_couette();

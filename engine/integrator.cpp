@@ -57,8 +57,6 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
 }
 
 namespace {
-/// Which half kick of the step: the real trajectory (ledger and fluid deposits) or the predictor.
-enum class Kick : bool { predict = false, record = true };
 
 // The dry kicks, one component at a time: loops over __restrict pointer parameters, so that GCC
 // vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
@@ -218,10 +216,10 @@ void sort_bulk_grains(Scene& s) {
 
 /// Half kick with a fluid: translation with the exact drag; no rotational drag in the paper.
 /// (The dry step has its own fused passes: dry_open_step and dry_kick_from.)
-void half_kick(Scene& s, FluidCoupling& fluid, double h, Kick kind) {
+void half_kick(Scene& s, FluidCoupling& fluid, double h, FluidCoupling::KickRole role) {
   Particles& p = s.particles;
   const Forces& f = s.forces;
-  fluid.kick(s, h, kind == Kick::record);
+  fluid.kick(s, h, role);
   const std::size_t b = p.bulk_begin;
   kick(p.bulk_end - b, h, p.omega.data() + b, f.torque.data() + b, p.inv_inertia.data() + b);
   s.walls.top.vy += s.walls.top_acceleration(s.box) * h;
@@ -250,7 +248,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
   // forces second order (the half-step velocity alone would lag by dt/2: first order).
   HalfStep& half = s.half_step;
   if (fluid) {
-    half_kick(s, *fluid, 0.5 * dt, Kick::record);
+    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::opening);
     s.walls.impose_shear_velocity();
     drift(s, dt);
     fluid->sync_walls(s);
@@ -258,7 +256,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
     half.vx.assign(p.vx.begin() + p.bulk_begin, p.vx.begin() + p.bulk_end);
     half.vy.assign(p.vy.begin() + p.bulk_begin, p.vy.begin() + p.bulk_end);
     half.omega.assign(p.omega.begin() + p.bulk_begin, p.omega.begin() + p.bulk_end);
-    half_kick(s, *fluid, 0.5 * dt, Kick::predict);
+    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::predictor);
   } else {  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
     dry_open_step(s, dt, threads);
   }
@@ -277,7 +275,7 @@ void advance(Scene& s, StepPipeline& pipeline) {
     std::copy(half.vx.begin(), half.vx.end(), p.vx.begin() + p.bulk_begin);
     std::copy(half.vy.begin(), half.vy.end(), p.vy.begin() + p.bulk_begin);
     std::copy(half.omega.begin(), half.omega.end(), p.omega.begin() + p.bulk_begin);
-    half_kick(s, *fluid, 0.5 * dt, Kick::record);
+    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::closing);
   } else {  // dry: the restore is fused into the closing kick (bit-identical)
     dry_kick_from(p, s.forces, 0.5 * dt, half, threads);
     s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);

@@ -121,17 +121,22 @@ TEST(Restart, ResumesBitIdenticallyAfterTheGapChangedItsBinCount) {
 }
 
 // A wet point resumes bit for bit: the checkpoint carries the fluid coupling's state (the
-// profile's memory and pending deposits, phi(y), the c_i and their refresh clock).
+// profile's memory and pending deposits, phi(y), the c_i and their refresh clock, and the
+// closing kick's held deposits, which exist between steps when a step does not end in a solve).
 TEST(Restart, WetPointResumesBitIdentically) {
-  RunParams a = small_point("wet_reference");
-  a.I_over_J = 10;
-  a.aspect = 1.2;
-  a.seed = 5;
-  run_point(a);
-  RunParams b = a;
-  b.output = small_point("wet_resumed").output;
-  const auto diff = resumed_differences(a, b, 17);
-  EXPECT_TRUE(diff.empty()) << joined(diff);
+  for (const std::int64_t every : {1, 5}) {  // at 5 the resumed checkpoint holds deposits
+    RunParams a = small_point("wet_reference");
+    a.I_over_J = 10;
+    a.aspect = 1.2;
+    a.seed = 5;
+    a.profile_every = every;
+    a.profile_memory = every == 1 ? 1 : 3;  // (a checkpoint that drops them fails, tried)
+    run_point(a);
+    RunParams b = a;
+    b.output = small_point("wet_resumed").output;
+    const auto diff = resumed_differences(a, b, 17);
+    EXPECT_TRUE(diff.empty()) << "profile_every " << every << ": " << joined(diff);
+  }
 }
 
 TEST(Restart, ContinuationStartsFromAnotherPointsFinalState) {
