@@ -117,15 +117,18 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate) {
 }
 
 bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
-                    const std::function<bool()>& stop) {
+                    const std::function<bool()>& stop,
+                    const std::function<void(double, double)>& progress) {
   if (!pipeline.fluid || strain <= 0.0) return true;
-  const double end = s.strain + strain;
+  const double start = s.strain, end = s.strain + strain;
   pipeline.fluid->set_follow_dilation(true);
   pipeline.fluid->sync_walls(s);
   bool complete = true;
   for (long k = 1; s.strain < end; ++k) {
     advance(s, pipeline);
-    if (k % 1000 == 0 && stop && stop()) {
+    if (k % 1000 != 0) continue;
+    if (progress) progress(s.strain - start, strain);
+    if (stop && stop()) {
       complete = false;
       break;
     }

@@ -37,8 +37,10 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate);
 /// (FluidCoupling::set_follow_dilation), so that the gap reaches its steady value at the
 /// grains' own rate rather than the Darcy rate of the paper's fluid; then restores the paper's
 /// drag. Does nothing when dry. `stop`, if given, is polled every 1000 steps; true abandons the
-/// phase (returns false, the scene is then mid-preparation). Returns true when complete.
+/// phase (returns false, the scene is then mid-preparation). `progress`, if given, is called
+/// as often with (strain done in this phase, `strain`). Returns true when complete.
 bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
-                    const std::function<bool()>& stop = {});
+                    const std::function<bool()>& stop = {},
+                    const std::function<void(double, double)>& progress = {});
 
 }  // namespace densus

@@ -336,7 +336,8 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
   // do not open on a Darcy transient of many strains.
   // A stop request here abandons the preparation, which is not checkpointed: rerunning the
   // point starts it again (what an uninterrupted run would have done).
-  if (!relax_dilation(e.scene, e.pipeline, p.dilation_strain, hooks.should_stop))
+  if (!relax_dilation(e.scene, e.pipeline, p.dilation_strain, hooks.should_stop,
+                      hooks.dilation_progress))
     report.status = "interrupted";
   loop["strain0"] = e.scene.strain;
   loop["step0"] = static_cast<double>(e.scene.step);
@@ -349,6 +350,7 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
 
 std::string checkpoint_path(const RunParams& p) { return stem(p.output) + ".ckpt.h5"; }
 std::string state_path(const RunParams& p) { return stem(p.output) + ".state.h5"; }
+std::string progress_path(const RunParams& p) { return stem(p.output) + ".progress"; }
 
 RunReport run_point(const RunParams& p, const std::string& campaign_text,
                     const RunHooks& hooks) {

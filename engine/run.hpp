@@ -34,6 +34,9 @@ struct RunReport {
 struct RunHooks {
   /// Called after every sample with (strain done, strain cap).
   std::function<void(double, double)> progress;
+  /// Called every 1000 steps of the free-dilation preparation (relax_dilation) with (strain
+  /// done in it, dilation_strain).
+  std::function<void(double, double)> dilation_progress;
   /// Polled at every sample (true stops the run after a checkpoint) and every 1000 steps of the
   /// free-dilation preparation (true abandons it, no checkpoint); status "interrupted".
   std::function<bool()> should_stop;
@@ -45,5 +48,9 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text = "",
 /// Paths derived from the output path.
 std::string checkpoint_path(const RunParams& p);
 std::string state_path(const RunParams& p);
+/// Where densus_run keeps its progress while it runs, for the campaign runner: one line
+/// "<phase> <strain done> <strain of the phase>", phase "dilation" or "shear", replaced whole
+/// (written beside, then renamed) at most once a second; removed when densus_run ends.
+std::string progress_path(const RunParams& p);
 
 }  // namespace densus

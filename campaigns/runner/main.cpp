@@ -1,6 +1,6 @@
 // densus_campaign: runs campaign files (campaigns/*.toml) point by point through densus_run.
 //   densus_campaign FILE... --tier quick|paper [--jobs N] [--results DIR] [--dry-run]
-//                   [--slurm [--sbatch-arg ARG]...] [--engine PATH]
+//                   [--slurm [--sbatch-arg ARG]...] [--engine PATH] [--status-every S]
 // Results: DIR/<campaign>/<tier>/<id>.h5 and <id>.log, and manifest.tsv (default DIR: results).
 // Exit status: 0 all done; 1 a point failed; 2 bad input or usage (nothing started);
 // 130 interrupted.
@@ -32,19 +32,22 @@ struct Options {
   std::vector<std::string> files, sbatch_args;
   std::string tier, results = "results", engine;
   int jobs = 0;
+  double status_every = 30.0;  ///< seconds between status lines when stdout is not a terminal
   bool dry_run = false, slurm = false;
 };
 
 const char* usage =
     "usage: densus_campaign FILE... --tier TIER [--jobs N] [--results DIR] [--dry-run]\n"
-    "                       [--slurm [--sbatch-arg ARG]...] [--engine PATH]\n"
+    "                       [--slurm [--sbatch-arg ARG]...] [--engine PATH] [--status-every S]\n"
     "  --tier       which tier of the files to run (each file says what its tiers are)\n"
     "  --jobs       points run at once (default: the cores available)\n"
     "  --results    results root; a file's runs go to DIR/<file stem>/<tier>/ (default results)\n"
     "  --dry-run    list what would run and its estimated cost; start nothing\n"
     "  --slurm      write an sbatch job array of the runs ready now and submit it\n"
     "  --sbatch-arg extra argument for sbatch (repeatable), e.g. --sbatch-arg=--partition=debug\n"
-    "  --engine     densus_run to use (default: the one beside densus_campaign)\n";
+    "  --engine     densus_run to use (default: the one beside densus_campaign)\n"
+    "  --status-every S  seconds between status lines when the output is not a terminal\n"
+    "               (default 30)\n";
 
 Options parse_options(int argc, char** argv) {
   Options o;
@@ -65,6 +68,8 @@ Options parse_options(int argc, char** argv) {
       o.results = take();
     else if (a == "--engine")
       o.engine = take();
+    else if (a == "--status-every")
+      o.status_every = std::stod(take());
     else if (a == "--sbatch-arg")
       o.sbatch_args.push_back(take());
     else if (a == "--dry-run")
@@ -81,6 +86,7 @@ Options parse_options(int argc, char** argv) {
   if (o.files.empty()) throw std::invalid_argument("no campaign file given");
   if (o.tier.empty()) throw std::invalid_argument("--tier is required (e.g. --tier quick)");
   if (o.jobs < 0) throw std::invalid_argument("--jobs must be >= 1");
+  if (!(o.status_every > 0.0)) throw std::invalid_argument("--status-every must be > 0");
   if (o.jobs == 0) {
     cpu_set_t set;
     o.jobs = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
@@ -232,7 +238,7 @@ int main(int argc, char** argv) {
     std::string title;
     for (const std::string& f : o.files)
       title += (title.empty() ? "" : "+") + fs::path(f).stem().string();
-    Progress progress(stdout, isatty(fileno(stdout)), title + "/" + o.tier);
+    Progress progress(stdout, isatty(fileno(stdout)), title + "/" + o.tier, o.status_every);
     const bool complete =
         run_chains(chains, {o.engine, o.jobs}, progress, [&] { write_manifests(chains); });
     write_manifests(chains);

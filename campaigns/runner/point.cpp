@@ -26,10 +26,14 @@ double K_of(double inertial_number, double I_over_J, double alpha) {
   return J + alpha * inertial_number * inertial_number;
 }
 
+double sheared_strain(const RunParams& p) {
+  return (p.I_over_J > 0.0 ? p.dilation_strain : 0.0) + p.strain;
+}
+
 double estimated_particle_steps(const RunParams& p) {
   const LudingParams c = luding_from_restitution(p.kn, p.restitution, p.mu_p);
   const double dt = contact_limited_dt(c, 0.5, p.dt_fraction);
-  return static_cast<double>(p.n_grains) * p.strain / (p.inertial_number * dt);
+  return static_cast<double>(p.n_grains) * sheared_strain(p) / (p.inertial_number * dt);
 }
 
 namespace {

@@ -43,7 +43,11 @@ double K_of(double inertial_number, double I_over_J, double alpha);
 /// duplicates (within and across files). Throws InputError listing every problem.
 std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns);
 
-/// Estimated cost of a run in particle-steps: n_grains x strain / (I dt) (walls not counted).
+/// Strain a run shears for at most: its free dilation (wet runs only, relax_dilation) and its
+/// strain cap.
+double sheared_strain(const RunParams& p);
+/// Estimated cost of a run in particle-steps: n_grains x sheared_strain / (I dt) (walls and
+/// the compression of the packing not counted).
 double estimated_particle_steps(const RunParams& p);
 
 }  // namespace densus::campaign

@@ -17,10 +17,11 @@ std::string eta(double elapsed, double fraction) {
 }
 }  // namespace
 
-Progress::Progress(std::FILE* out, bool terminal, std::string title)
+Progress::Progress(std::FILE* out, bool terminal, std::string title, double status_every)
     : out_(out),
       terminal_(terminal),
       title_(std::move(title)),
+      status_every_(status_every),
       start_(std::chrono::steady_clock::now()),
       last_print_(start_) {}
 
@@ -47,11 +48,14 @@ std::vector<std::string> Progress::lines(const CampaignStatus& s) const {
   std::vector<std::string> v = {buf};
   for (const RunningPoint& r : s.running) {
     const double f = r.strain_total > 0.0 ? r.strain_done / r.strain_total : 0.0;
-    if (r.strain_total > 0.0)
+    if (r.phase == "shear" && r.strain_total > 0.0)
       std::snprintf(buf, sizeof buf, "  %s  strain %.2f / %.2f %3.0f%%  ETA %-7s %s", r.id.c_str(),
                     r.strain_done, r.strain_total, 100.0 * f, eta(r.seconds, f).c_str(),
                     r.label.c_str());
-    else  // compressing the packing, or resuming: no strain line yet
+    else if (r.phase == "dilation" && r.strain_total > 0.0)
+      std::snprintf(buf, sizeof buf, "  %s  dilating %.2f / %.2f (%s)  %s", r.id.c_str(),
+                    r.strain_done, r.strain_total, duration(r.seconds).c_str(), r.label.c_str());
+    else  // compressing the packing, or resuming: no strain yet
       std::snprintf(buf, sizeof buf, "  %s  preparing (%s)          %s", r.id.c_str(),
                     duration(r.seconds).c_str(), r.label.c_str());
     v.push_back(buf);
@@ -82,7 +86,7 @@ void Progress::update(const CampaignStatus& status) {
     const std::vector<std::string> v = lines(status);
     for (const std::string& l : v) std::fprintf(out_, "%s\x1b[K\n", l.substr(0, width).c_str());
     drawn_ = static_cast<int>(v.size());
-  } else if (since(last_print_) >= 30.0) {
+  } else if (since(last_print_) >= status_every_) {
     for (const std::string& l : lines(status)) std::fprintf(out_, "%s\n", l.c_str());
     last_print_ = std::chrono::steady_clock::now();
   }

@@ -1,12 +1,14 @@
 #pragma once
 // Progress and ETA, for the campaign and for each running point. On a terminal: a block of
 // lines redrawn in place (one for the campaign, one per running point), with events printed
-// above it. Otherwise (a log): events as they happen and a status line every 30 s.
+// above it. Otherwise (a log): events as they happen and a status line every 30 s
+// (densus_campaign --status-every).
 //
 // ETA: each run has an estimated cost (particle-steps, point.hpp); the campaign fraction is
 // (cost of finished runs + cost x strain fraction of running ones) / cost of every run known,
 // and ETA = elapsed x (1 - f) / f. A phi search adds runs as it goes, so its ETA grows then.
-// A point's ETA is its elapsed time x (strain left / strain done).
+// A point's ETA is its elapsed time x (strain left / strain done). Each point's phase and
+// strain come from its progress file (engine/run.hpp, progress_path).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -16,7 +18,8 @@ namespace densus::campaign {
 
 struct RunningPoint {
   std::string id, label;
-  double strain_done = 0.0, strain_total = 0.0;  ///< from the run's "strain X / Y" lines
+  std::string phase;  ///< "dilation", "shear" or "" (compressing, resuming), from the run
+  double strain_done = 0.0, strain_total = 0.0;  ///< of that phase (engine/run.hpp)
   double seconds = 0.0;                          ///< since it started
 };
 
@@ -28,10 +31,11 @@ struct CampaignStatus {
 
 class Progress {
  public:
-  Progress(std::FILE* out, bool terminal, std::string title);
+  /// status_every: seconds between two status lines when `out` is not a terminal.
+  Progress(std::FILE* out, bool terminal, std::string title, double status_every = 30.0);
   /// A line that stays (start, done, failed, ...).
   void event(const std::string& line);
-  /// The current state; redrawn on a terminal, printed every 30 s otherwise.
+  /// The current state; redrawn on a terminal, printed every status_every seconds otherwise.
   void update(const CampaignStatus& status);
   /// Leaves the last state on screen.
   void finish();
@@ -45,6 +49,7 @@ class Progress {
   std::FILE* out_;
   bool terminal_;
   std::string title_;
+  double status_every_;
   std::chrono::steady_clock::time_point start_, last_print_;
   int drawn_ = 0;  ///< lines of the block now on screen
   CampaignStatus last_;

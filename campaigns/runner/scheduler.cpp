@@ -6,12 +6,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <thread>
+
+#include "engine/run.hpp"
 
 namespace densus::campaign {
 
@@ -34,7 +38,7 @@ struct Child {
   Chain* chain;
   Run* run;
   Clock::time_point start;
-  off_t log_offset;  ///< log size when the run started: progress is read from there
+  std::string phase;  ///< from the run's progress file: "dilation", "shear", or "" (before)
   double done = 0.0, total = 0.0;
 };
 
@@ -56,7 +60,7 @@ Child spawn(const std::string& engine, Chain& chain, Run& run) {
   header += "\n";
   if (write(fd, header.data(), header.size()) < 0) {
   }  // the log is best effort
-  const off_t offset = lseek(fd, 0, SEEK_END);
+  std::filesystem::remove(progress_path(run.params));  // a killed run's, not this one's
 
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -78,23 +82,21 @@ Child spawn(const std::string& engine, Chain& chain, Run& run) {
   }
   close(fd);
   run.status = "running";
-  return {pid, &chain, &run, Clock::now(), offset};
+  return {pid, &chain, &run, Clock::now(), "", 0.0, 0.0};
 }
 
-/// Reads the newest "\rstrain X / Y" the child wrote to its log.
+/// Reads the child's progress file (engine/run.hpp, progress_path): phase, done, total.
 void read_progress(Child& c) {
-  const int fd = open(c.run->log.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return;
-  std::string text;
-  char buf[4096];
-  ssize_t n;
-  if (lseek(fd, c.log_offset, SEEK_SET) >= 0)
-    while ((n = read(fd, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
-  close(fd);
-  const auto at = text.rfind("\rstrain ");
-  if (at == std::string::npos) return;
-  c.log_offset += static_cast<off_t>(at);  // later reads start at the newest line
-  std::sscanf(text.c_str() + at, "\rstrain %lf / %lf", &c.done, &c.total);
+  std::FILE* f = std::fopen(progress_path(c.run->params).c_str(), "r");
+  if (!f) return;  // not written yet
+  char phase[16];
+  double done, total;
+  if (std::fscanf(f, "%15s %lf %lf", phase, &done, &total) == 3) {
+    c.phase = phase;
+    c.done = done;
+    c.total = total;
+  }
+  std::fclose(f);
 }
 
 int exit_status(int wstatus) {
@@ -215,8 +217,14 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
     for (const Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
-                                ch.done, ch.total, seconds});
-      if (ch.total > 0.0) cost_running += ch.run->cost * ch.done / ch.total;
+                                ch.phase, ch.done, ch.total, seconds});
+      // The run's cost spans its dilation and its shear (point.hpp, sheared_strain).
+      const RunParams& p = ch.run->params;
+      const double dilation = sheared_strain(p) - p.strain;
+      const double sheared = ch.phase == "dilation" ? ch.done
+                             : ch.phase == "shear"  ? dilation + ch.done
+                                                    : 0.0;
+      cost_running += ch.run->cost * std::min(1.0, sheared / sheared_strain(p));
     }
     status.waiting = static_cast<int>(ready.size());
     status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;

@@ -4,11 +4,14 @@
 // the same command again resumes it. A point is run by one process at a time: the run holds
 // an exclusive lock on <output>.lock, and a second process of the same point waits for it
 // (e.g. a runner restarted while the children of a killed one still write their checkpoints).
+// While it runs, <output>.progress holds its phase and strain for the campaign runner
+// (run.hpp, progress_path).
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -17,12 +20,37 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <utility>
 
 #include "engine/run.hpp"
 
 namespace {
 volatile std::sig_atomic_t stop_requested = 0;  // set by the signal handler only
 void on_signal(int) { stop_requested = 1; }
+
+/// <output>.progress (run.hpp, progress_path): "<phase> <done> <total>", replaced whole at most
+/// once a second, so that a reader never sees half a line; removed when the run ends.
+class ProgressFile {
+ public:
+  explicit ProgressFile(std::string path) : path_(std::move(path)) {}
+  ~ProgressFile() { std::filesystem::remove(path_, ignored_); }
+  void write(const char* phase, double done, double total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    const std::string tmp = path_ + ".tmp";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "%s %.6g %.6g\n", phase, done, total);
+      if (std::fclose(f) == 0) std::filesystem::rename(tmp, path_, ignored_);
+    }  // best effort, like the log: progress is never worth failing a run for
+  }
+
+ private:
+  std::string path_;
+  std::chrono::steady_clock::time_point last_{};
+  std::error_code ignored_;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,9 +104,14 @@ int main(int argc, char** argv) {
     for (const std::string& f : {p.output, checkpoint_path(p), state_path(p)})
       std::filesystem::remove(f + ".tmp");
     RunHooks hooks;
+    ProgressFile progress_file(progress_path(p));
+    hooks.dilation_progress = [&](double done, double total) {
+      progress_file.write("dilation", done, total);
+    };
     // On a terminal one line rewritten in place; in a log a line per tenth of the run.
     const bool terminal = isatty(STDERR_FILENO);
-    hooks.progress = [terminal, next = 0.1](double done, double total) mutable {
+    hooks.progress = [&, terminal, next = 0.1](double done, double total) mutable {
+      progress_file.write("shear", done, total);
       if (terminal) {
         std::fprintf(stderr, "\rstrain %.3f / %.3f", done, total);
       } else if (done >= next * total) {

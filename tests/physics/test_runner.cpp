@@ -9,12 +9,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -219,6 +221,28 @@ TEST_F(Runner, AContinuationRunsDownInIFromEachFinalState) {
   const std::string m = read(root / "results" / "f" / "tiny" / "manifest.tsv");
   EXPECT_EQ(count(m, "\tfailed\t"), 2) << m;
   EXPECT_NE(m.find("not started: the point it continues from"), std::string::npos) << m;
+}
+
+// Progress in a log (stdout not a terminal): the status lines show each running point's
+// phase and strain, read from its progress file (engine/run.hpp), which is gone at the end.
+TEST_F(Runner, ALogShowsEachRunningPointsDilationAndStrain) {
+  write(root / "p.toml",
+        "[defaults]\nn_grains = 50\nband_margin = 2\ndilation_strain = 0.5\nstrain = 1\n"
+        "[tiers.tiny]\n[[points]]\nI_over_J = 10\ninertial_number = 0.003\n");
+  const Result r = run_campaign(args("p.toml") + " --status-every 0.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::smatch m;
+  std::string line;
+  double dilated = 0.0, sheared = 0.0;
+  const std::regex dilating("dilating ([0-9.]+) / 0\\.50"), strain("strain ([0-9.]+) / 1\\.00");
+  for (std::istringstream in(r.output); std::getline(in, line);) {
+    if (std::regex_search(line, m, dilating)) dilated = std::max(dilated, std::stod(m[1]));
+    if (std::regex_search(line, m, strain)) sheared = std::max(sheared, std::stod(m[1]));
+  }
+  EXPECT_GT(dilated, 0.0) << r.output;
+  EXPECT_GT(sheared, 0.0) << r.output;
+  for (const auto& e : fs::directory_iterator(root / "results" / "p" / "tiny"))
+    EXPECT_NE(e.path().extension(), ".progress") << e.path();
 }
 
 TEST_F(Runner, InterruptStopsCleanlyAndTheRunResumesFromItsCheckpoint) {
