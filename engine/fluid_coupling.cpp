@@ -35,7 +35,6 @@ FluidCoupling::FluidCoupling(const FluidParams& fluid, const DragParams& drag, c
 }
 
 void FluidCoupling::sync_walls(const Scene& s) {
-  flush_held();  // their heights are relative to the walls
   const Walls& w = s.walls;
   profile_.set_walls(w.bottom.y, w.top.y, w.bottom.vx, w.top.vx);
   cache_profile();
@@ -48,6 +47,9 @@ std::map<std::string, std::vector<double>> FluidCoupling::state() const {
   out["phi"] = phi_;
   out["c"] = grain_.c;
   out["meta"] = {double(steps_since_refresh_), double(capped_)};
+  // The rate of the last sync_walls, which saw the predicted top wall velocity: not what a
+  // sync on the restored walls would give.
+  out["dilation"] = {follow_dilation_ ? 1.0 : 0.0, dilation_rate_};
   std::vector<double>& held = out["held"];  // t, u, impulse of every grain; empty if none
   if (has_held_)
     for (const auto* v : {&held_.t, &held_.u, &held_.impulse})
@@ -73,6 +75,10 @@ void FluidCoupling::restore(const std::map<std::string, std::vector<double>>& st
   h_ = -1.0;  // kick coefficients follow from the c_i at the next kick
   has_held_ = false;
   sync_walls(s);
+  if (const auto d = state.find("dilation"); d != state.end() && d->second.size() == 2) {
+    follow_dilation_ = d->second[0] != 0.0;
+    dilation_rate_ = d->second[1];
+  }
   const auto held = state.find("held");  // absent in checkpoints that predate held deposits
   held_inv_dt_ = 1.0 / s.dt;
   const std::size_t n = grain_.c.size();

@@ -46,11 +46,11 @@
 /// heights with the same u_f and c_i unless the step's end solves a profile or refreshes the
 /// c_i. So the closing kick's deposits are held, and the opening kick deposits each grain's two
 /// impulses as one (the same loads up to round-off: one scatter into the node sums instead of
-/// two, ~12 % of a wet step at 1000 grains). Held deposits are flushed, as two separate ones
-/// would be, before anything that changes what they depend on: a solve or a refresh at
-/// end_step, sync_walls, and a grain whose height or u_f differ at the opening kick. With a
-/// solve every step (the default) nothing is ever merged and the bits are those of two
-/// deposits. Held deposits are part of state(), so a resumed run merges as the original did.
+/// two, ~6 % of a wet step at 1000 grains). Held deposits are made on their own, as before,
+/// ahead of a solve or a refresh at end_step, and for a grain whose height or u_f differ at the
+/// opening kick (walls moved by hand between steps, a reset). With a solve every step (the
+/// default) nothing is ever merged and the bits are those of two deposits. Held deposits are
+/// part of state(), so a resumed run merges as the original did.
 ///
 /// Local volume fraction phi(y). On the profile's slabs (n_slabs across the gap between the
 /// wall-grain centre lines), the solid area of slab j is the exact area of every disk inside
@@ -135,8 +135,7 @@ class FluidCoupling {
   /// kicks are the trajectory's and are recorded; the predictor's is discarded.
   enum class KickRole { opening, predictor, closing };
 
-  /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities (after
-  /// flushing held deposits).
+  /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities.
   void sync_walls(const Scene& s);
   /// Translational half kick of the bulk grains over h with the exact drag (see above). A
   /// recorded kick adds J, D and u J to the step ledger and deposits J/dt into the profile
@@ -164,7 +163,8 @@ class FluidCoupling {
 
   const FluidProfile& profile() const { return profile_; }
   /// What the coupling carries from step to step (the profile's state, phi, the c_i and their
-  /// refresh clock, the held deposits), as named vectors for a checkpoint.
+  /// refresh clock, the held deposits, the dilation it follows), as named vectors for a
+  /// checkpoint.
   std::map<std::string, std::vector<double>> state() const;
   /// Restores state() on a coupling built for the same scene; the next steps are then
   /// bit-identical to the saved run's. Throws std::invalid_argument on a mismatch.
@@ -179,6 +179,7 @@ class FluidCoupling {
   /// ~ eta_f N H/L_x (~10^2 strains for N = 1000 at J ~ 0.1); following the dilation removes
   /// that one mode's resistance and nothing else. The ledger is not closed while on.
   void set_follow_dilation(bool on) { follow_dilation_ = on; }
+  bool follows_dilation() const { return follow_dilation_; }
   const DragParams& drag_params() const { return drag_; }
   /// phi per slab of the profile, from the last refresh.
   const std::vector<double>& volume_fraction() const { return phi_; }

@@ -116,19 +116,17 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate) {
   compute_forces(s, pipeline);
 }
 
-bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
-                    const std::function<bool()>& stop,
-                    const std::function<void(double, double)>& progress) {
-  if (!pipeline.fluid || strain <= 0.0) return true;
-  const double start = s.strain, end = s.strain + strain;
-  pipeline.fluid->set_follow_dilation(true);
-  pipeline.fluid->sync_walls(s);
+bool relax_dilation(Scene& s, StepPipeline& pipeline, double start, double end,
+                    const std::function<bool(double)>& poll) {
+  if (!pipeline.fluid || !(s.strain < end)) return true;
+  if (!pipeline.fluid->follows_dilation()) {  // (a resumed phase restored it mid-step)
+    pipeline.fluid->set_follow_dilation(true);
+    pipeline.fluid->sync_walls(s);
+  }
   bool complete = true;
   for (long k = 1; s.strain < end; ++k) {
     advance(s, pipeline);
-    if (k % 1000 != 0) continue;
-    if (progress) progress(s.strain - start, strain);
-    if (stop && stop()) {
+    if (k % 1000 == 0 && poll && !poll(s.strain - start)) {
       complete = false;
       break;
     }

@@ -33,14 +33,14 @@ Scene make_shear_cell(const CellParams& params);
 double compress_to_jammed(Scene& s, StepPipeline& pipeline, const CompressParams& params);
 /// Imposes the shear rate and sets every bulk grain on the affine profile.
 void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate);
-/// Shears for `strain` with the drag's vertical slip taken against the cell's affine dilation
-/// (FluidCoupling::set_follow_dilation), so that the gap reaches its steady value at the
-/// grains' own rate rather than the Darcy rate of the paper's fluid; then restores the paper's
-/// drag. Does nothing when dry. `stop`, if given, is polled every 1000 steps; true abandons the
-/// phase (returns false, the scene is then mid-preparation). `progress`, if given, is called
-/// as often with (strain done in this phase, `strain`). Returns true when complete.
-bool relax_dilation(Scene& s, StepPipeline& pipeline, double strain,
-                    const std::function<bool()>& stop = {},
-                    const std::function<void(double, double)>& progress = {});
+/// Shears from s.strain to the strain `end` with the drag's vertical slip taken against the
+/// cell's affine dilation (FluidCoupling::set_follow_dilation), so that the gap reaches its
+/// steady value at the grains' own rate rather than the Darcy rate of the paper's fluid; then
+/// restores the paper's drag. Does nothing when dry. `poll`, if given, is called every 1000
+/// steps with the strain done since `start` (where the phase began: a resumed phase continues
+/// from a checkpoint); false abandons the phase (returns false, the scene is then
+/// mid-preparation). Returns true when complete.
+bool relax_dilation(Scene& s, StepPipeline& pipeline, double start, double end,
+                    const std::function<bool(double)>& poll = {});
 
 }  // namespace densus

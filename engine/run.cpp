@@ -137,15 +137,20 @@ void film_forces(const Lubrication& lub, const Scene& s, PairForces& out) {
 
 /// Everything the observers and the fluid terms hold, as named series for a checkpoint
 /// (dots, not slashes).
+/// What the fluid terms carry from step to step (into `out`).
+void pack_terms(const StepPipeline& pipeline, std::map<std::string, std::vector<double>>& out) {
+  if (pipeline.fluid)
+    for (auto& [name, v] : pipeline.fluid->state()) out["fluid." + name] = std::move(v);
+  if (pipeline.lubrication)
+    for (auto& [name, v] : pipeline.lubrication->state()) out["films." + name] = std::move(v);
+}
+
 std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const BandObserver& band,
                                                 const StepPipeline& pipeline) {
   std::map<std::string, std::vector<double>> out = ts.columns();
   for (const auto& [name, v] : band.series) out["band." + name] = v;
   out["bins.n"] = {static_cast<double>(band.n_bins)};
-  if (pipeline.fluid)
-    for (auto& [name, v] : pipeline.fluid->state()) out["fluid." + name] = std::move(v);
-  if (pipeline.lubrication)
-    for (auto& [name, v] : pipeline.lubrication->state()) out["films." + name] = std::move(v);
+  pack_terms(pipeline, out);
   for (std::size_t k = 0; k < band.profile_blocks.size(); ++k) {
     const ProfileBlock& b = band.profile_blocks[k];
     const std::string key = "profile." + std::to_string(k) + ".";
@@ -161,16 +166,34 @@ std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const Band
   return out;
 }
 
+/// Restores pack_terms()'s entries of `in` into the fluid terms, and removes them from `in`.
+void unpack_terms(std::map<std::string, std::vector<double>>& in, StepPipeline& pipeline,
+                  const Scene& s) {
+  std::map<std::string, std::vector<double>> fluid, films;
+  for (auto it = in.begin(); it != in.end();) {
+    const std::string& name = it->first;
+    if (name.rfind("fluid.", 0) == 0)
+      fluid[name.substr(6)] = std::move(it->second);
+    else if (name.rfind("films.", 0) == 0)
+      films[name.substr(6)] = std::move(it->second);
+    else {
+      ++it;
+      continue;
+    }
+    it = in.erase(it);
+  }
+  // A fresh run has none of these; a checkpoint of a wet run has them all.
+  if (pipeline.fluid && !fluid.empty()) pipeline.fluid->restore(fluid, s);
+  if (pipeline.lubrication && !films.empty()) pipeline.lubrication->restore(films);
+}
+
 void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandObserver& band,
             StepPipeline& pipeline, const Scene& s) {
-  std::map<std::string, std::vector<double>> columns, fluid, films;
+  unpack_terms(in, pipeline, s);
+  std::map<std::string, std::vector<double>> columns;
   for (auto& [name, v] : in) {
     if (name == "bins.n") {
       band.n_bins = static_cast<int>(v.at(0));
-    } else if (name.rfind("fluid.", 0) == 0) {
-      fluid[name.substr(6)] = std::move(v);
-    } else if (name.rfind("films.", 0) == 0) {
-      films[name.substr(6)] = std::move(v);
     } else if (name.rfind("band.", 0) == 0) {
       band.series[name.substr(5)] = std::move(v);
     } else if (name.rfind("profile.", 0) == 0) {
@@ -194,9 +217,6 @@ void unpack(std::map<std::string, std::vector<double>> in, TimeSeries& ts, BandO
     }
   }
   ts.restore(std::move(columns));
-  // A fresh run has none of these; a checkpoint of a wet run has them all.
-  if (pipeline.fluid && !fluid.empty()) pipeline.fluid->restore(fluid, s);
-  if (pipeline.lubrication && !films.empty()) pipeline.lubrication->restore(films);
 }
 
 /// The point's summary: the transient is cut on the band's phi and mu; ratios (mu, I, J, K,
@@ -283,8 +303,44 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   }
 }
 
+/// The free-dilation preparation from `start` to `end` (relax_dilation), checkpointed like the
+/// shear: every checkpoint_seconds, and when a stop is requested. `wall_before`: seconds this
+/// point ran before `since` (a resumed one). False if stopped.
+bool dilate(Engine& e, const RunParams& p, double start, double end, double wall_before,
+            Clock::time_point since, const RunHooks& hooks) {
+  auto last_checkpoint = Clock::now();
+  auto poll = [&](double done) {
+    if (hooks.dilation_progress) hooks.dilation_progress(done, end - start);
+    const bool stop = hooks.should_stop && hooks.should_stop();
+    if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
+                    p.checkpoint_seconds) {
+      std::map<std::string, std::vector<double>> terms;
+      pack_terms(e.pipeline, terms);
+      const double wall =
+          wall_before + std::chrono::duration<double>(Clock::now() - since).count();
+      write_checkpoint(checkpoint_path(p), e.scene, terms,
+                       {{"dilation_start", start}, {"dilation_end", end}, {"wall_seconds", wall}},
+                       parameter_text(p));
+      last_checkpoint = Clock::now();
+    }
+    return !stop;
+  };
+  return relax_dilation(e.scene, e.pipeline, start, end, poll);
+}
+
+/// The protocol's counters at the start of the measured shear.
+void start_measuring(const RunParams& p, const Scene& s, double wall_seconds,
+                     std::map<std::string, double>& loop) {
+  loop["strain0"] = s.strain;
+  loop["step0"] = static_cast<double>(s.step);
+  loop["next_sample"] = s.strain + p.sample_strain;
+  loop["next_check"] = s.strain + p.check_strain;
+  loop["wall_seconds"] = wall_seconds;
+}
+
 Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string, double>& loop,
-                    std::map<std::string, std::vector<double>>& series, const RunHooks& hooks) {
+                    std::map<std::string, std::vector<double>>& series, const RunHooks& hooks,
+                    Clock::time_point since) {
   Engine e;
   e.contact = luding_from_restitution(p.kn, p.restitution, p.mu_p);
   Threads threads;
@@ -300,9 +356,18 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
     if (same_trajectory(params, c.parameters)) {
       e.scene = std::move(c.scene);
       add_fluid_terms(p, e);
+      report.started_from = "checkpoint";
+      if (c.protocol.count("dilation_end")) {  // stopped in the free dilation: go on with it
+        unpack_terms(c.series, e.pipeline, e.scene);
+        const double wall = c.protocol["wall_seconds"];
+        if (!dilate(e, p, c.protocol["dilation_start"], c.protocol["dilation_end"], wall, since,
+                    hooks))
+          report.status = "interrupted";
+        start_measuring(p, e.scene, wall, loop);
+        return e;
+      }
       series = std::move(c.series);
       loop = std::move(c.protocol);
-      report.started_from = "checkpoint";
       return e;
     }
     std::filesystem::remove(ckpt);  // stale: another parameter set wrote it
@@ -333,17 +398,11 @@ Engine build_engine(const RunParams& p, RunReport& report, std::map<std::string,
   // takes > 100 strains to follow the new wall speed (PHYSICS-NOTES, pitfalls).
   start_shear(e.scene, e.pipeline, shear_rate);
   // The gap first follows the shear's dilatancy freely (preparation.hpp), so that the samples
-  // do not open on a Darcy transient of many strains.
-  // A stop request here abandons the preparation, which is not checkpointed: rerunning the
-  // point starts it again (what an uninterrupted run would have done).
-  if (!relax_dilation(e.scene, e.pipeline, p.dilation_strain, hooks.should_stop,
-                      hooks.dilation_progress))
+  // do not open on a Darcy transient of many strains. The compression before is not
+  // checkpointed (seconds); a stop there keeps nothing and a rerun starts afresh.
+  if (!dilate(e, p, e.scene.strain, e.scene.strain + p.dilation_strain, 0.0, since, hooks))
     report.status = "interrupted";
-  loop["strain0"] = e.scene.strain;
-  loop["step0"] = static_cast<double>(e.scene.step);
-  loop["next_sample"] = e.scene.strain + p.sample_strain;
-  loop["next_check"] = e.scene.strain + p.check_strain;
-  loop["wall_seconds"] = 0.0;
+  start_measuring(p, e.scene, 0.0, loop);
   return e;
 }
 }  // namespace
@@ -359,7 +418,7 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
   RunReport report;
   std::map<std::string, double> loop;
   std::map<std::string, std::vector<double>> saved;
-  Engine e = build_engine(p, report, loop, saved, hooks);
+  Engine e = build_engine(p, report, loop, saved, hooks, start);
   if (report.status == "interrupted") return report;
   Scene& s = e.scene;
   ContactForces& contacts = *e.pipeline.find<ContactForces>();

@@ -37,8 +37,9 @@ struct RunHooks {
   /// Called every 1000 steps of the free-dilation preparation (relax_dilation) with (strain
   /// done in it, dilation_strain).
   std::function<void(double, double)> dilation_progress;
-  /// Polled at every sample (true stops the run after a checkpoint) and every 1000 steps of the
-  /// free-dilation preparation (true abandons it, no checkpoint); status "interrupted".
+  /// Polled at every sample and every 1000 steps of the free-dilation preparation: true stops
+  /// the run after a checkpoint (status "interrupted"; rerunning resumes it, in either phase).
+  /// The compression before the dilation is not checkpointed (seconds).
   std::function<bool()> should_stop;
 };
 

@@ -165,16 +165,20 @@ TEST(Restart, ContinuationRefusesAStateOfAnotherSize) {
   EXPECT_THROW(run_point(c), std::invalid_argument);
 }
 
-TEST(Restart, StopDuringTheFreeDilationKeepsNothingAndARerunCompletes) {
-  RunParams p = small_point("stop_in_preparation");
-  p.I_over_J = 10;  // wet: the run first shears with free dilation (dilation_strain)
-  p.dilation_strain = 0.2;
-  RunHooks stop;
-  stop.should_stop = [] { return true; };  // at the first poll, inside the preparation
-  EXPECT_EQ(run_point(p, "", stop).status, "interrupted");
-  EXPECT_FALSE(std::filesystem::exists(p.output));
-  EXPECT_FALSE(std::filesystem::exists(checkpoint_path(p)));
-  const RunReport r = run_point(p);
-  EXPECT_EQ(r.started_from, "fresh");
-  EXPECT_TRUE(std::filesystem::exists(p.output));
+// A stop during the free dilation (the preparation of a wet point, which can take many minutes
+// at small I) checkpoints it; the resumed point goes on with it and ends bit for bit as an
+// uninterrupted one, held fluid deposits included (profile_every 5).
+TEST(Restart, StopDuringTheFreeDilationResumesBitIdentically) {
+  for (const std::int64_t every : {1, 5}) {
+    RunParams a = small_point("dilation_reference");
+    a.I_over_J = 10;  // wet: the run first shears with free dilation (dilation_strain)
+    a.dilation_strain = 0.2;
+    a.profile_every = every;
+    a.profile_memory = every == 1 ? 1 : 3;
+    run_point(a);
+    RunParams b = a;
+    b.output = small_point("dilation_resumed").output;
+    const auto diff = resumed_differences(a, b, 0);  // stops at the dilation's first poll
+    EXPECT_TRUE(diff.empty()) << "profile_every " << every << ": " << joined(diff);
+  }
 }
