@@ -135,8 +135,6 @@ void film_forces(const Lubrication& lub, const Scene& s, PairForces& out) {
   }
 }
 
-/// Everything the observers and the fluid terms hold, as named series for a checkpoint
-/// (dots, not slashes).
 /// What the fluid terms carry from step to step (into `out`).
 void pack_terms(const StepPipeline& pipeline, std::map<std::string, std::vector<double>>& out) {
   if (pipeline.fluid)
@@ -145,6 +143,8 @@ void pack_terms(const StepPipeline& pipeline, std::map<std::string, std::vector<
     for (auto& [name, v] : pipeline.lubrication->state()) out["films." + name] = std::move(v);
 }
 
+/// Everything the observers and the fluid terms hold, as named series for a checkpoint
+/// (dots, not slashes).
 std::map<std::string, std::vector<double>> pack(const TimeSeries& ts, const BandObserver& band,
                                                 const StepPipeline& pipeline) {
   std::map<std::string, std::vector<double>> out = ts.columns();
