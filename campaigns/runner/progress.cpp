@@ -15,6 +15,7 @@ std::string eta(double elapsed, double fraction) {
   if (fraction <= 0.0) return "?";
   return Progress::duration(elapsed * (1.0 - fraction) / fraction);
 }
+std::string eta(double seconds) { return seconds < 0.0 ? "?" : Progress::duration(seconds); }
 }  // namespace
 
 Progress::Progress(std::FILE* out, bool terminal, std::string title, double status_every)
@@ -50,11 +51,12 @@ std::vector<std::string> Progress::lines(const CampaignStatus& s) const {
     const double f = r.strain_total > 0.0 ? r.strain_done / r.strain_total : 0.0;
     if (r.phase == "shear" && r.strain_total > 0.0)
       std::snprintf(buf, sizeof buf, "  %s  strain %.2f / %.2f %3.0f%%  ETA %-7s %s", r.id.c_str(),
-                    r.strain_done, r.strain_total, 100.0 * f, eta(r.seconds, f).c_str(),
+                    r.strain_done, r.strain_total, 100.0 * f, eta(r.phase_eta).c_str(),
                     r.label.c_str());
     else if (r.phase == "dilation" && r.strain_total > 0.0)
-      std::snprintf(buf, sizeof buf, "  %s  dilating %.2f / %.2f (%s)  %s", r.id.c_str(),
-                    r.strain_done, r.strain_total, duration(r.seconds).c_str(), r.label.c_str());
+      std::snprintf(buf, sizeof buf, "  %s  dilating %.2f / %.2f, ETA %s of the dilation  %s",
+                    r.id.c_str(), r.strain_done, r.strain_total, eta(r.phase_eta).c_str(),
+                    r.label.c_str());
     else  // compressing the packing, or resuming: no strain yet
       std::snprintf(buf, sizeof buf, "  %s  preparing (%s)          %s", r.id.c_str(),
                     duration(r.seconds).c_str(), r.label.c_str());

@@ -7,8 +7,9 @@
 // ETA: each run has an estimated cost (particle-steps, point.hpp); the campaign fraction is
 // (cost of finished runs + cost x strain fraction of running ones) / cost of every run known,
 // and ETA = elapsed x (1 - f) / f. A phi search adds runs as it goes, so its ETA grows then.
-// A point's ETA is its elapsed time x (strain left / strain done). Each point's phase and
-// strain come from its progress file (engine/run.hpp, progress_path).
+// A point's ETA is that of its phase: the time since the phase was first seen x (strain left /
+// strain done since then), so that a point resumed half-way is not read as nearly done. Each
+// point's phase and strain come from its progress file (engine/run.hpp, progress_path).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -21,6 +22,7 @@ struct RunningPoint {
   std::string phase;  ///< "dilation", "shear" or "" (compressing, resuming), from the run
   double strain_done = 0.0, strain_total = 0.0;  ///< of that phase (engine/run.hpp)
   double seconds = 0.0;                          ///< since it started
+  double phase_eta = -1.0;  ///< seconds to the end of the phase; < 0 while unknown
 };
 
 struct CampaignStatus {

@@ -40,6 +40,15 @@ struct Child {
   Clock::time_point start;
   std::string phase;  ///< from the run's progress file: "dilation", "shear", or "" (before)
   double done = 0.0, total = 0.0;
+  Clock::time_point phase_seen;  ///< when this phase was first read, at strain phase_done0
+  double phase_done0 = 0.0;
+
+  /// Seconds to the end of the phase at the rate since it was first seen; < 0 while unknown.
+  double phase_eta() const {
+    const double rate = (done - phase_done0) /
+                        std::chrono::duration<double>(Clock::now() - phase_seen).count();
+    return rate > 0.0 ? (total - done) / rate : -1.0;
+  }
 };
 
 std::string now_text() {
@@ -82,7 +91,7 @@ Child spawn(const std::string& engine, Chain& chain, Run& run) {
   }
   close(fd);
   run.status = "running";
-  return {pid, &chain, &run, Clock::now(), "", 0.0, 0.0};
+  return {pid, &chain, &run, Clock::now(), "", 0.0, 0.0, Clock::now(), 0.0};
 }
 
 /// Reads the child's progress file (engine/run.hpp, progress_path): phase, done, total.
@@ -92,7 +101,11 @@ void read_progress(Child& c) {
   char phase[16];
   double done, total;
   if (std::fscanf(f, "%15s %lf %lf", phase, &done, &total) == 3) {
-    c.phase = phase;
+    if (c.phase != phase) {  // a new phase, or the first reading of a resumed run's
+      c.phase = phase;
+      c.phase_seen = Clock::now();
+      c.phase_done0 = done;
+    }
     c.done = done;
     c.total = total;
   }
@@ -217,7 +230,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
     for (const Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
-                                ch.phase, ch.done, ch.total, seconds});
+                                ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
       // The run's cost spans its dilation and its shear (point.hpp, sheared_strain).
       const RunParams& p = ch.run->params;
       const double dilation = sheared_strain(p) - p.strain;
