@@ -271,7 +271,8 @@ double contact_elastic_energy(const Scene& s, const LudingParams& c) {
     const std::uint32_t i = nl.first[k], j = nl.second[k];
     const double dx = s.box.wrap_dx(p.x[i] - p.x[j]), dy = p.y[i] - p.y[j];
     const double overlap = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy);
-    if (overlap > 0.0) e += 0.5 * c.kn * overlap * overlap + 0.5 * c.kt * nl.history[k] * nl.history[k];
+    if (overlap > 0.0)
+      e += 0.5 * c.kn * overlap * overlap + 0.5 * c.kt * nl.history[k] * nl.history[k];
   }
   return e;
 }

@@ -43,7 +43,8 @@
 //   stored         = kinetic (grains) + contact elastic + M (v_y^top)^2/2
 //                    (not P L_x y_top: the load's work is already in injected_power)
 //   d stored/dt    = injected_power - dissipated, up to the step's O(dt^2) error and the fluid's
-//                    own balance, exact per solve with the semi-implicit profile (fluid_profile.hpp).
+//                    own balance, exact per solve with the semi-implicit profile
+//                    (fluid_profile.hpp).
 // Split: grains  injected - wall_power + to_grain_power = power[...] + drag_power + d stored/dt
 //        fluid   wall_power = fluid_power + to_grain_power      (FluidCoupling accessors)
 //

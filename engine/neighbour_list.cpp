@@ -78,7 +78,8 @@ void add_rows(const BuildInput& in, std::size_t begin, std::size_t end,
   const Particles& p = in.p;
   const int ncx = in.ncx, ncy = in.ncy;
   for (std::size_t i = begin; i < end; ++i) {
-    const int cx = static_cast<int>(in.cell_of[i] % ncx), cy = static_cast<int>(in.cell_of[i] / ncx);
+    const int cx = static_cast<int>(in.cell_of[i] % ncx);
+    const int cy = static_cast<int>(in.cell_of[i] / ncx);
     row.clear();
     for (int oy = -1; oy <= 1; ++oy) {
       const int yy = cy + oy;

@@ -109,7 +109,8 @@ void write_result(const RunParams& p, const std::string& campaign_text, const Sc
   auto profiles = band.profiles(summary.first_sample);
   if (pipeline.fluid && profiles.count("y")) {
     std::vector<double> uf;
-    for (double y : profiles["y"]) uf.push_back(pipeline.fluid->profile().velocity(s.walls.bottom.y + y));
+    for (double y : profiles["y"])
+      uf.push_back(pipeline.fluid->profile().velocity(s.walls.bottom.y + y));
     profiles["u_f"] = std::move(uf);
   }
   for (const auto& [name, values] : profiles) h5.dataset("profiles/" + name, values);

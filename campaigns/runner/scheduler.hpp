@@ -1,9 +1,10 @@
 #pragma once
 // Runs the chains' engine runs as child processes, `jobs` at a time (one core each: the
-// engine's `threads` defaults to 1; OMP_NUM_THREADS=1 unless set, for any library's threads). Each child is `densus_run key=value ...`, with stdout and
-// stderr appended to the run's own log, in its own process group (so a terminal's Ctrl-C
-// reaches only the runner), and with SIGTERM as its parent-death signal (a runner killed
-// by -9 still stops its children, which checkpoint and exit).
+// engine's `threads` defaults to 1; OMP_NUM_THREADS=1 unless set, for any library's threads).
+// Each child is `densus_run key=value ...`, with stdout and stderr appended to the run's own
+// log, in its own process group (so a terminal's Ctrl-C reaches only the runner), and with
+// SIGTERM as its parent-death signal (a runner killed by -9 still stops its children, which
+// checkpoint and exit).
 //
 // SIGINT/SIGTERM: no new run starts; every child gets SIGTERM, checkpoints at its next sample
 // and exits 130; after 120 s (or a second signal) the rest get SIGKILL. A failed run is

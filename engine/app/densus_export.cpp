@@ -7,9 +7,10 @@
 // stokes (I^2/J; -1 when dry), phi (volume fraction of the central band), mu (tau^p/P^p),
 // shear_rate, pressure (P^p of the band), wall_pressure (the top wall's load: in a steady state
 // momentum balance makes the two equal), contacts (per grain), sliding (fraction); the
-// fractions of the dissipated power frac_contacts, frac_drag (drag + Archimedes), frac_lubrication, frac_fluid
-// (0 for a term the run did not have); then alpha, status, n_grains, seed, and the run's
-// cost: wall_seconds, steps, particle_steps (steps x bulk grains), and replicate_of: a hash of
+// fractions of the dissipated power frac_contacts, frac_drag (drag + Archimedes),
+// frac_lubrication, frac_fluid (0 for a term the run did not have); then alpha, status,
+// n_grains, seed, and the run's cost: wall_seconds, steps, particle_steps (steps x bulk
+// grains), and replicate_of: a hash of
 // every run parameter but the seed and the bookkeeping ones (output, start_from, threads,
 // checkpoint_seconds), equal exactly for the replicates of one point (analysis/flow_points.hpp).
 // --param=KEY (repeatable) appends the run parameter KEY as it was given (e.g. kn,
@@ -105,7 +106,8 @@ int main(int argc, char** argv) {
       const std::int64_t steps = h5.attr_int64("run", "steps");
       std::snprintf(buf, sizeof buf, "\t%.4g\t%lld\t%.6g", h5.attr_double("run", "wall_seconds"),
                     static_cast<long long>(steps),
-                    static_cast<double>(steps) * std::stod(h5.attr_string("parameters", "n_grains")));
+                    static_cast<double>(steps) *
+                        std::stod(h5.attr_string("parameters", "n_grains")));
       out += buf;
       std::vector<std::string> names = h5.attr_names("parameters");
       std::sort(names.begin(), names.end());

@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
     for (int a = 1; a < argc; ++a) {
       const std::string arg = argv[a];
       if (arg == "--help" || arg == "-h") {
-        std::printf("usage: densus_run [--campaign=FILE] key=value ...\nunits: rho = P = d = 1\n\n");
+        std::printf(
+            "usage: densus_run [--campaign=FILE] key=value ...\nunits: rho = P = d = 1\n\n");
         for (const ParamInfo& info : param_table())
           std::printf("  %-20s [%s] %s (default %s)\n", info.key.c_str(), info.unit.c_str(),
                       info.doc.c_str(), get_param(RunParams{}, info.key).c_str());
@@ -124,7 +125,8 @@ int main(int argc, char** argv) {
     if (terminal) std::fprintf(stderr, "\n");
     if (r.status == "interrupted") {
       if (std::filesystem::exists(checkpoint_path(p)))
-        std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n", checkpoint_path(p).c_str());
+        std::fprintf(stderr, "densus_run: interrupted; checkpoint %s\n",
+                     checkpoint_path(p).c_str());
       else
         std::fprintf(stderr, "densus_run: interrupted during the preparation; nothing kept\n");
       return 130;

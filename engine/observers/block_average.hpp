@@ -106,8 +106,9 @@ std::vector<BlockLevel> blocking_levels(std::span<const double> series);
 /// but let fast modes steer the fit: on the mixture below they pulled the error to 0.5-0.8
 /// and passed 80-99 % of the series as converged. A free white (already plateaued) component
 /// added to the exponential improved the log-likelihood by > 0.5 in almost no series, and
-/// used whenever better it gave a heavy upper tail (mean ratio up to 1.25). A tighter bound on fit_relative_error (e.g. 0.5)
-/// rejects mostly series whose error reads high, making converged series more biased.
+/// used whenever better it gave a heavy upper tail (mean ratio up to 1.25). A tighter bound on
+/// fit_relative_error (e.g. 0.5) rejects mostly series whose error reads high, making
+/// converged series more biased.
 ///
 /// Limitation, shown by a fast AR(1) (tau 4.5, 75 % of the variance) plus a slow one (tau 200,
 /// 25 % of the variance but 94 % of the squared error; tau_int = 53): it is the slow mode that

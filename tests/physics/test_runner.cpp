@@ -92,7 +92,8 @@ class Runner : public ::testing::Test {
 };
 
 const std::string tiny_head =
-    "[defaults]\nn_grains = 50\nband_margin = 2\nstrain = 0.05\nsample_strain = 0.01\n[tiers.tiny]\n";
+    "[defaults]\nn_grains = 50\nband_margin = 2\nstrain = 0.05\nsample_strain = 0.01\n"
+    "[tiers.tiny]\n";
 const std::string three_points = tiny_head +
                                  "[[points]]\nI_over_J = 0\ninertial_number = 0.1\n"
                                  "[[points]]\nI_over_J = 10\ninertial_number = 0.1\n"

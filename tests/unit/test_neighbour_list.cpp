@@ -75,7 +75,8 @@ TEST(NeighbourList, RenumberFollowsTheGrains) {
   Particles p = random_cell(rng, 300, 20.0, 15.0);
   NeighbourList nl(0.3);
   nl.build(p, box);
-  for (std::size_t k = 0; k < nl.size(); ++k) nl.history[k] = p.radius[nl.first[k]] * p.radius[nl.second[k]];
+  for (std::size_t k = 0; k < nl.size(); ++k)
+    nl.history[k] = p.radius[nl.first[k]] * p.radius[nl.second[k]];
   const std::vector<std::uint32_t> order = spatial_order(p, box, 1.8);
   ASSERT_EQ(order.size(), p.bulk_end - p.bulk_begin);
   std::vector<std::uint32_t> new_index(p.size());
