@@ -6,12 +6,13 @@
 ///
 /// Owned by StepPipeline::fluid, null when the run is dry (eta_f = 0): the dry step then runs
 /// exactly as without this file. The integrator calls, in each step (see integrator.hpp):
-///     kick(record)   first half kick        -> J, D, u J into the step ledger; J/dt, c/2 and
-///                                              the u_f felt deposited
-///     sync_walls     after the drift        -> no-slip planes and velocities of the profile
-///     kick(predict)  predictor half kick    -> velocity only
+///     kick(opening)    first half kick      -> J, D, u J into the step ledger; J/dt, c/2 and
+///                                              the u_f felt deposited (with the last step's
+///                                              held ones)
+///     sync_walls       after the drift      -> no-slip planes and velocities of the profile
+///     kick(predictor)  predictor half kick  -> velocity only
 ///     (compute_forces: sync_walls, wall_power into injected_power, dissipated_power)
-///     kick(record)   correcting half kick   -> J, D, u J; J/dt, c/2, u_f deposited
+///     kick(closing)    correcting half kick -> J, D, u J; J/dt, c/2, u_f held
 ///     end_step       closes the ledger; FluidProfile::end_step (a solve every profile_every
 ///                    steps, by default every step); phi(y) and the c_i are refreshed every
 ///                    refresh_every steps (default 200).
