@@ -119,7 +119,7 @@ void start_shear(Scene& s, StepPipeline& pipeline, double shear_rate) {
 bool relax_dilation(Scene& s, StepPipeline& pipeline, double start, double end,
                     const std::function<bool(double)>& poll) {
   if (!pipeline.fluid || !(s.strain < end)) return true;
-  if (!pipeline.fluid->follows_dilation()) {  // (a resumed phase restored it mid-step)
+  if (!pipeline.fluid->follows_dilation()) {  // a resumed phase restored its last step's rate
     pipeline.fluid->set_follow_dilation(true);
     pipeline.fluid->sync_walls(s);
   }
