@@ -30,13 +30,8 @@ find_package(GSL REQUIRED)
 find_package(GTest REQUIRED)
 find_package(OpenMP)
 
-# Provenance injected at configure time and written into every result file.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE DENSUS_GIT_VERSION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DENSUS_GIT_VERSION)
-  set(DENSUS_GIT_VERSION "unknown")
-endif()
+# Provenance written into every result file: the build flags here, the commit at every build
+# (engine/version.cmake).
 string(JOIN " " DENSUS_FP_TEXT ${DENSUS_FP_OPTIONS})
 set(DENSUS_BUILD_FLAGS "${CMAKE_BUILD_TYPE} ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE} ${DENSUS_FP_TEXT}")
 
