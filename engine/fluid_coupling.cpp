@@ -152,11 +152,8 @@ void FluidCoupling::refresh(const Scene& s) {
 void FluidCoupling::flush_held() {
   if (!has_held_) return;
   const KickRecord& r = held_;
-  for (std::size_t a = 0; a < r.t.size(); ++a) {
-    const int slab = std::min(static_cast<int>(r.t[a]), profile_.n_slabs() - 1);
-    profile_.deposit_at(slab, r.t[a] - slab, r.impulse[a] * held_inv_dt_, 0.5 * grain_.c[a],
-                        r.u[a]);
-  }
+  for (std::size_t a = 0; a < r.t.size(); ++a)
+    profile_.deposit_at_height(r.t[a], r.impulse[a] * held_inv_dt_, 0.5 * grain_.c[a], r.u[a]);
   has_held_ = false;
 }
 
@@ -281,16 +278,13 @@ void FluidCoupling::kick_grains(Scene& s, KickRole role) {
     } else {
       for (std::size_t a = 0; a < n; ++a) {
         const double t = r.t[a], u = r.u[a], f = r.impulse[a] * inv_dt, half_c = 0.5 * g.c[a];
-        const int slab = at.slab(t);
         if (has_held_ && held_.t[a] == t && held_.u[a] == u) {  // the same deposit point
-          profile_.deposit_at(slab, t - slab, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
+          profile_.deposit_at_height(t, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
         } else {
-          if (has_held_) {
-            const int held_slab = at.slab(held_.t[a]);
-            profile_.deposit_at(held_slab, held_.t[a] - held_slab,
-                                held_.impulse[a] * held_inv_dt_, half_c, held_.u[a]);
-          }
-          profile_.deposit_at(slab, t - slab, f, half_c, u);
+          if (has_held_)
+            profile_.deposit_at_height(held_.t[a], held_.impulse[a] * held_inv_dt_, half_c,
+                                       held_.u[a]);
+          profile_.deposit_at_height(t, f, half_c, u);
         }
       }
       has_held_ = false;

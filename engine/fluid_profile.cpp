@@ -79,9 +79,7 @@ int FluidProfile::slab_of(double y) const {
 void FluidProfile::deposit(double y, double fx_coupling) {
   double t = (y - y_bottom_) / gap() * n_slabs_;
   if (!(t >= 0.0)) t = 0.0;  // also catches NaN
-  t = std::min(t, static_cast<double>(n_slabs_));
-  const int slab = std::min(static_cast<int>(t), n_slabs_ - 1);
-  deposit_at(slab, t - slab, fx_coupling, 0.0, 0.0);
+  deposit_at_height(std::min(t, static_cast<double>(n_slabs_)), fx_coupling, 0.0, 0.0);
 }
 
 bool FluidProfile::end_step() {

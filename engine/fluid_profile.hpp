@@ -96,6 +96,7 @@
 /// (0.57-0.64 over single strains, 200 grains, I/J = 0.1). The solve is O(n_slabs) a step, far
 /// below the grains' cost. The paper's protocol is FluidParams::paper(): explicit_paper, 200
 /// steps a solve, memory 10^4.
+#include <algorithm>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -170,6 +171,12 @@ class FluidProfile {
     a.drag += c0 * w0;
     b.drag += c1 * w1;
     a.drag_next += c0 * w1;
+  }
+  /// deposit_at for the height t in slab units (y = node_y(0) + t x slab_width(), t in
+  /// [0, n_slabs]): slab floor(t), the top node's t in the last slab.
+  void deposit_at_height(double t, double fx_coupling, double drag, double u_seen) {
+    const int slab = std::min(static_cast<int>(t), n_slabs_ - 1);
+    deposit_at(slab, t - slab, fx_coupling, drag, u_seen);
   }
   /// Ends one step of deposits; every profile_every-th call solves a new profile, pushes it
   /// into the memory and returns true.
