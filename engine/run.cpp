@@ -21,6 +21,9 @@ namespace densus {
 namespace {
 constexpr std::int64_t schema_version = 1;
 using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 std::string stem(const std::string& output) {
   const std::string ext = ".h5";
@@ -313,12 +316,10 @@ bool dilate(Engine& e, const RunParams& p, double start, double end, double wall
   auto poll = [&](double done) {
     if (hooks.dilation_progress) hooks.dilation_progress(done, end - start);
     const bool stop = hooks.should_stop && hooks.should_stop();
-    if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
-                    p.checkpoint_seconds) {
+    if (stop || seconds_since(last_checkpoint) > p.checkpoint_seconds) {
       std::map<std::string, std::vector<double>> terms;
       pack_terms(e.pipeline, terms);
-      const double wall =
-          wall_before + std::chrono::duration<double>(Clock::now() - since).count();
+      const double wall = wall_before + seconds_since(since);
       write_checkpoint(checkpoint_path(p), e.scene, terms,
                        {{"dilation_start", start}, {"dilation_end", end}, {"wall_seconds", wall}},
                        parameter_text(p));
@@ -472,10 +473,8 @@ RunReport run_point(const RunParams& p, const std::string& campaign_text,
         }
       }
       const bool stop = hooks.should_stop && hooks.should_stop();
-      if (stop || std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >
-                      p.checkpoint_seconds) {
-        loop["wall_seconds"] =
-            wall_before + std::chrono::duration<double>(Clock::now() - start).count();
+      if (stop || seconds_since(last_checkpoint) > p.checkpoint_seconds) {
+        loop["wall_seconds"] = wall_before + seconds_since(start);
         write_checkpoint(checkpoint_path(p), s, pack(report.series, band, e.pipeline), loop,
                          params);
         last_checkpoint = Clock::now();
