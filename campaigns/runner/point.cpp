@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "campaigns/runner/identity.hpp"
@@ -196,9 +197,26 @@ std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
   for (const Campaign& c : campaigns)
     for (const PointSpec& spec : c.points)
       for (Point& p : resolver.resolve(spec)) all.push_back(std::move(p));
+  // A continued point is another run than the fresh one of the same parameters: it starts from
+  // the state of the next higher I of its sequence (link_continuations). The highest I of a
+  // sequence starts fresh, and is the fresh point's run.
+  std::map<std::string, std::set<double>> sequence_I;
+  auto sequence_of = [](const Point& p) {
+    RunParams q = p.params;
+    q.inertial_number = RunParams{}.inertial_number;
+    return p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys);
+  };
+  for (const Point& p : all)
+    if (p.continues_from_higher_I) sequence_I[sequence_of(p)].insert(p.params.inertial_number);
   std::map<std::string, const Point*> seen;
   for (const Point& p : all) {
-    auto [it, fresh] = seen.emplace(duplicate_key(p), &p);
+    std::string key = duplicate_key(p);
+    if (p.continues_from_higher_I) {
+      const std::set<double>& I = sequence_I[sequence_of(p)];
+      if (const auto above = I.upper_bound(p.params.inertial_number); above != I.end())
+        key += "\ncontinues from I=" + std::to_string(*above);
+    }
+    auto [it, fresh] = seen.emplace(key, &p);
     if (!fresh)
       resolver.errors.add(p.file, p.line, "",
                           "duplicate point: " + p.label + " (seed " +

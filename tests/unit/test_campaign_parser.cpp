@@ -212,6 +212,24 @@ TEST(BadInput, DuplicatePoints) {
             "");
 }
 
+TEST(BadInput, AContinuedPointIsNotTheFreshOneButTheTopOfItsSequenceIs) {
+  // A point continued from a higher I is another run than the fresh one (speed against error
+  // compares the two); the highest I of a sequence starts fresh: the same run.
+  const std::string fresh = "[[grids]]\nI_over_J = [1]\ninertial_number = [0.01, 0.02]\n";
+  const std::string chain =
+      "[[grids]]\nI_over_J = [1]\ninertial_number = [0.01, 0.02, 0.04]\n"
+      "continuation = \"higher_I\"\n";
+  EXPECT_EQ(error_of(head + chain + fresh), "");
+  const std::string e =
+      error_of(head + chain + "[[points]]\nI_over_J = 1\ninertial_number = 0.04\n");
+  EXPECT_NE(e.find("duplicate point: [[grids]] #1 (I_over_J=1, inertial_number=0.04) (seed 1) "
+                   "is the same as [[points]] #1"),
+            std::string::npos)
+      << e;
+  // Two sequences that continue alike are the same runs.
+  EXPECT_NE(error_of(head + chain + chain).find("duplicate point"), std::string::npos);
+}
+
 TEST(BadInput, TiersAndSections) {
   EXPECT_NE(error_of(head + "[[points]]\nI_over_J = 1\ninertial_number = 0.1\n", "full")
                 .find("no tier 'full' (tiers here: paper, quick)"),
