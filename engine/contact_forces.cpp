@@ -7,6 +7,7 @@
 
 #include "engine/scene.hpp"
 #include "engine/simd.hpp"
+#include "engine/touching_pairs.hpp"
 
 namespace densus {
 
@@ -105,35 +106,18 @@ ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams 
   double* __restrict fy = out.fy;
   double* __restrict torque = out.torque;
   std::uint32_t* __restrict touching = touching_out;
-  // Pass 1, branch-free over every listed pair: which pairs touch (their indices, in order,
-  // into touching), and the spring of every open pair forgotten. Pass 2a (luding_batch)
+  // Pass 1 (touching_pairs.hpp), branch-free over every listed pair: which pairs touch (their
+  // indices, in order, into touching), and the spring of every open pair forgotten. Pass 2a (luding_batch)
   // evaluates the law for the touching pairs only, vectorised; pass 2b adds their forces to the
   // grains, in the same order. The same arithmetic as one loop with a branch, without the
   // mispredicted branch; the split into 2a and 2b, with AVX-512, measured 14.0 -> 11.8 ns per
   // particle-step at N = 1068 (densus_bench --replay; with AVX2 or the baseline, about 5 %
   // slower than one fused loop: their gathers do not pay).
-  const double lx = box.lx, half = 0.5 * box.lx;
-  std::size_t n_contacts = 0;
-  double released = 0.0;  // sum of xi^2 of the springs forgotten at this evaluation
-  for (std::size_t k = k_begin; k < k_end; ++k) {
-    const std::uint32_t i = first[k], j = second[k];
-    const double d = x[i] - x[j];
-    // Box::wrap_dx; GCC branches here, and a select would cost more than the rare mispredicted
-    // pair straddling the seam (measured).
-    const double dx = d > half ? d - lx : (d < -half ? d + lx : d);
-    const double dy = y[i] - y[j];
-    const double reach = radius[i] + radius[j];
-    const bool touch = !(dx * dx + dy * dy >= reach * reach);  // a NaN counts as touching
-    touching[n_contacts] = static_cast<std::uint32_t>(k);
-    n_contacts += touch;
-    // history[k] = touch ? history[k] : 0 on the bits, so that an open spring is +0 exactly
-    const std::uint64_t keep = -static_cast<std::uint64_t>(touch);
-    const std::uint64_t bits = std::bit_cast<std::uint64_t>(history[k]);
-    history[k] = std::bit_cast<double>(bits & keep);
-    // The spring an opening pair forgets takes its energy kt xi^2/2 with it: dissipated.
-    const double gone = std::bit_cast<double>(bits & ~keep);
-    released += gone * gone;
-  }
+  const double lx = box.lx;
+  const detail::TouchingPairs pass1 =
+      detail::find_touching(k_begin, k_end, first, second, x, y, radius, lx, history, touching);
+  const std::size_t n_contacts = pass1.count;
+  const double released = pass1.released;  // sum of xi^2 of the springs forgotten here
   double power = 0.5 * c.kt * released / dt, worst = 0.0;
   detail::luding_batch(c, dt, lx, n_contacts, touching, first, second, x, y, vx, vy, omega,
                        radius, history, batch.fx, batch.fy, batch.torque_i, batch.torque_j,
