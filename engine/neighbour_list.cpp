@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "engine/simd.hpp"
 #include "engine/threads.hpp"
@@ -15,8 +16,9 @@ bool listable(const Particles& p, std::size_t i, std::size_t j) {
 
 /// True when a grain of [begin, end) has moved more than sqrt(limit2) from (x0, y0).
 /// Almost always false: a branch-free scan that GCC vectorises (__restrict pointers,
-/// Box::wrap_dx as a select of the shift, the tests summed as 0/1 in a double: GCC vectorises
-/// neither an OR nor a max of doubles here), with an exit only between blocks.
+/// Box::wrap_dx as a select of the shift, the tests counted in an integer: GCC vectorises
+/// neither an OR nor a max of doubles here, and a sum of doubles only lane by lane, since it
+/// keeps their order), with an exit only between blocks.
 DENSUS_SIMD_CLONES
 bool moved_beyond(std::size_t begin, std::size_t end, double limit2, double lx,
                   const double* __restrict x, const double* __restrict y,
@@ -25,18 +27,16 @@ bool moved_beyond(std::size_t begin, std::size_t end, double limit2, double lx,
   constexpr std::size_t block = 256;
   for (std::size_t b = begin; b < end; b += block) {
     const std::size_t e = std::min(end, b + block);
-    double moved = 0.0;
+    std::int64_t moved = 0;
     for (std::size_t i = b; i < e; ++i) {
       const double d = x[i] - x0[i];
       double shift = 0.0;
       if (d > half) shift = lx;
       if (d < -half) shift = -lx;
       const double dx = d - shift, dy = y[i] - y0[i];
-      double out = 0.0;
-      if (dx * dx + dy * dy > limit2) out = 1.0;
-      moved += out;
+      moved += dx * dx + dy * dy > limit2;
     }
-    if (moved > 0.0) return true;
+    if (moved > 0) return true;
   }
   return false;
 }
