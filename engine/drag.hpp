@@ -38,6 +38,12 @@ struct DragParams {
   /// (0, 1) holds it fixed for every grain, a reading under which the drag factor does not
   /// follow the packing (campaigns/VISCOUS_BRANCH.md).
   double archimedes_phi = 0.0;
+  /// The local phi of that factor read as the grains' volume fraction as spheres of their
+  /// diameters in a layer one mean diameter thick, V_p = pi d_i^3/6 (the drag 3 pi eta_f is a
+  /// sphere's): each grain's area in a slab weighted by 2 d_i/3, so phi_sphere = (2/3)
+  /// <d^3>/<d^2> phi = 0.77 phi for diameters uniform in [0.5, 1.5]. false: the area
+  /// fraction, phi itself (FluidCoupling::refresh computes either).
+  bool archimedes_sphere_volume = false;
 
   /// Throws std::invalid_argument naming the inconsistent field.
   void validate() const;

@@ -113,14 +113,18 @@ void FluidCoupling::refresh(const Scene& s) {
   if (p.bulk_begin != first_ || p.bulk_end != last_)
     throw std::logic_error("FluidCoupling: the bulk grains changed after construction");
   const int n = profile_.n_slabs();
-  phi_.assign(static_cast<std::size_t>(n), 0.0);
+  // Solid area per slab, and with archimedes_sphere_volume the same weighted by 2 d_i/3 (the
+  // spheres' volume in a layer of thickness d = 1, drag.hpp).
+  const bool spheres = drag_.archimedes && drag_.archimedes_sphere_volume;
+  std::vector<double> area(static_cast<std::size_t>(n), 0.0), sphere(spheres ? n : 0, 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {  // bulk and wall grains: all of the solid
-    const double y = p.y[i], r = p.radius[i];
+    const double y = p.y[i], r = p.radius[i], weight = 4.0 * r / 3.0;
     const int lo = profile_.slab_of(y - r), hi = profile_.slab_of(y + r);
     double below = area_below(profile_.node_y(lo), y, r);
     for (int j = lo; j <= hi; ++j) {
       const double next = area_below(profile_.node_y(j + 1), y, r);
-      phi_[j] += next - below;
+      area[j] += next - below;
+      if (spheres) sphere[j] += weight * (next - below);
       below = next;
     }
   }
@@ -128,23 +132,29 @@ void FluidCoupling::refresh(const Scene& s) {
   // slabs, fewer at the walls; k = 0 for slabs of height >= d.
   const double dy = profile_.slab_width();
   const int k = std::max(0, static_cast<int>(std::lround(0.5 / dy - 0.5)));
-  const std::vector<double> area = phi_;
-  capped_ = 0;
-  for (int j = 0; j < n; ++j) {
-    const int lo = std::max(0, j - k), hi = std::min(n - 1, j + k);
-    double sum = 0.0;
-    for (int m = lo; m <= hi; ++m) sum += area[m];
-    double f = sum / (lx_ * dy * (hi - lo + 1));
-    if (f > max_volume_fraction) {
-      f = max_volume_fraction;
-      ++capped_;
+  auto band_mean = [&](const std::vector<double>& solid, std::vector<double>& phi) {
+    phi.assign(static_cast<std::size_t>(n), 0.0);
+    capped_ = 0;
+    for (int j = 0; j < n; ++j) {
+      const int lo = std::max(0, j - k), hi = std::min(n - 1, j + k);
+      double sum = 0.0;
+      for (int m = lo; m <= hi; ++m) sum += solid[m];
+      double f = sum / (lx_ * dy * (hi - lo + 1));
+      if (f > max_volume_fraction) {
+        f = max_volume_fraction;
+        ++capped_;
+      }
+      phi[j] = f;
     }
-    phi_[j] = f;
-  }
+  };
+  std::vector<double> phi_sphere;
+  if (spheres) band_mean(sphere, phi_sphere);
+  band_mean(area, phi_);  // last: capped_ counts the area fraction's slabs
+  const std::vector<double>& phi_factor = spheres ? phi_sphere : phi_;
   grain_.resize(last_ - first_);
   for (std::size_t i = first_; i < last_; ++i)
     grain_.c[i - first_] =
-        drag_coefficient(drag_, 2.0 * p.radius[i], phi_[profile_.slab_of(p.y[i])]);
+        drag_coefficient(drag_, 2.0 * p.radius[i], phi_factor[profile_.slab_of(p.y[i])]);
   h_ = -1.0;  // kick coefficients are recomputed at the next kick
   steps_since_refresh_ = 0;
 }

@@ -60,7 +60,10 @@
 /// slab's, averaged over the band of about one mean diameter centred on slab j (2k + 1 slabs,
 /// k = round(d/(2 dy) - 1/2); the slab itself for dy >= d), so that thin slabs, which the
 /// fluid needs (see below), do not resolve the layering of single rows. phi_j is capped at
-/// max_volume_fraction (capped_slabs() counts how often). phi and the per-grain
+/// max_volume_fraction (capped_slabs() counts how often). With
+/// DragParams::archimedes_sphere_volume the factor's phi is formed the same way from each
+/// grain's area weighted by 2 d_i/3 (its sphere's volume); phi(y) itself stays the area
+/// fraction. phi and the per-grain
 /// c_i = drag_coefficient(params, d_i, phi(y_i)) are snapshots, taken at construction and
 /// every refresh_every steps (default 200, the paper's sampling window).
 ///

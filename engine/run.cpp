@@ -298,6 +298,7 @@ void add_fluid_terms(const RunParams& p, Engine& e) {
   dp.stokes_size_factor = p.stokes_size_factor != 0;
   dp.archimedes = p.archimedes != 0;
   dp.archimedes_phi = p.archimedes_phi;
+  dp.archimedes_sphere_volume = p.archimedes_sphere_volume != 0;
   e.pipeline.fluid = make_fluid_coupling(fp, dp, e.scene);
   if (p.lubrication) {
     LubricationParams lp;

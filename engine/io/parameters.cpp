@@ -47,6 +47,9 @@ const std::vector<Row>& rows() {
        &RunParams::archimedes},
       {{"archimedes_phi", "1", "phi of the factor 1/(1 - phi); 0 = local phi(y), the paper's"},
        &RunParams::archimedes_phi},
+      {{"archimedes_sphere_volume", "0/1",
+        "1: the local phi of that factor as spheres' volume fraction, 0: area fraction"},
+       &RunParams::archimedes_sphere_volume},
       {{"fluid_viscosity_factor", "1",
         "viscosity of the fluid profile / eta_f of the drag; 1 = the paper's single fluid"},
        &RunParams::fluid_viscosity_factor},
@@ -208,6 +211,8 @@ void validate(const RunParams& p) {
   require(p.archimedes == 0 || p.archimedes == 1, "archimedes", "must be 0 or 1");
   require(p.archimedes_phi >= 0.0 && p.archimedes_phi < 1.0, "archimedes_phi",
           "must be in [0, 1) (0: the local phi)");
+  require(p.archimedes_sphere_volume == 0 || p.archimedes_sphere_volume == 1,
+          "archimedes_sphere_volume", "must be 0 or 1");
   require(p.fluid_viscosity_factor > 0.0, "fluid_viscosity_factor", "must be > 0");
   require(p.strain > 0.0, "strain", "must be > 0");
   require(p.dilation_strain >= 0.0 && std::isfinite(p.dilation_strain), "dilation_strain",

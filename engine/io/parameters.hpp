@@ -32,6 +32,7 @@ struct RunParams {
   std::int64_t stokes_size_factor = 0;
   std::int64_t archimedes = 1;  ///< 0: drag alone, without f_archi = phi/(1 - phi) f_drag
   double archimedes_phi = 0.0;  ///< phi of that factor; 0 = the local phi(y) (DragParams)
+  std::int64_t archimedes_sphere_volume = 0;  ///< 1: that local phi as spheres' (DragParams)
   double fluid_viscosity_factor = 1.0;  ///< the profile's viscosity / the drag's eta_f (paper: 1)
   std::int64_t lubrication = 0;      ///< 1: lubrication films between grains (PRL Eqs. 2-3)
   double lubrication_delta = 0.05;   ///< regularisation length delta [d]

@@ -323,6 +323,32 @@ TEST(CoupledStep, VolumeFractionOfThinSlabsIsAveragedOverOneDiameter) {
   EXPECT_EQ(dense.volume_fraction()[100], FluidCoupling::max_volume_fraction);
 }
 
+TEST(CoupledStep, SphereVolumeReadingWeightsEachGrainByTwoThirdsOfItsDiameter) {
+  // A row of disks of diameter 1 and a row of diameter 1.5 (apart): with
+  // archimedes_sphere_volume the factor's phi is 2 d/3 times the area fraction at each row
+  // (2/3 and 1), while phi(y) stays the area fraction.
+  Scene rows = walled_box(12.0, 0.0);
+  for (int k = 0; k < 12; ++k) rows.particles.add(0.5 + k, 3.0, 1.0, Kind::bulk);
+  for (int k = 0; k < 8; ++k) rows.particles.add(0.75 + 1.5 * k, 7.0, 1.5, Kind::bulk);
+  StepPipeline pipeline;
+  rows.dt = 1e-3;
+  scenes::finish(rows, pipeline);
+  DragParams disks{1.0}, spheres{1.0};
+  spheres.archimedes_sphere_volume = true;
+  const FluidParams fp = fluid_params(1.0, kNever, 1, 10);  // slabs of height 1
+  FluidCoupling by_area(fp, disks, rows), by_volume(fp, spheres, rows);
+  const Particles& p = rows.particles;
+  for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) {
+    const double d = 2.0 * p.radius[i];
+    const double phi = by_area.volume_fraction()[by_area.profile().slab_of(p.y[i])];
+    ASSERT_GT(phi, 0.3);
+    EXPECT_NEAR(by_area.drag_coefficient_of(i), 3.0 * pi / (1.0 - phi), 1e-12);
+    EXPECT_NEAR(by_volume.drag_coefficient_of(i), 3.0 * pi / (1.0 - 2.0 * d / 3.0 * phi), 1e-12)
+        << "grain " << i << " of diameter " << d;
+  }
+  EXPECT_EQ(by_volume.volume_fraction(), by_area.volume_fraction());
+}
+
 TEST(CoupledStep, DryRunIsTheDryStep) {
   // A dry run has no coupling at all; a nearly inviscid one converges to it, with the default
   // profile solved every step (semi_implicit needs no memory at eta_f -> 0, whereas the
