@@ -1,7 +1,6 @@
 #include "engine/contact_forces.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <stdexcept>
 
@@ -107,12 +106,12 @@ ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams 
   double* __restrict torque = out.torque;
   std::uint32_t* __restrict touching = touching_out;
   // Pass 1 (touching_pairs.hpp), branch-free over every listed pair: which pairs touch (their
-  // indices, in order, into touching), and the spring of every open pair forgotten. Pass 2a (luding_batch)
-  // evaluates the law for the touching pairs only, vectorised; pass 2b adds their forces to the
-  // grains, in the same order. The same arithmetic as one loop with a branch, without the
-  // mispredicted branch; the split into 2a and 2b, with AVX-512, measured 14.0 -> 11.8 ns per
-  // particle-step at N = 1068 (densus_bench --replay; with AVX2 or the baseline, about 5 %
-  // slower than one fused loop: their gathers do not pay).
+  // indices, in order, into touching), and the spring of every open pair forgotten. Pass 2a
+  // (luding_batch) evaluates the law for the touching pairs only, vectorised; pass 2b adds their
+  // forces to the grains, in the same order. The same arithmetic as one loop with a branch,
+  // without the mispredicted branch; the split into 2a and 2b, with AVX-512, measured 14.0 ->
+  // 11.8 ns per particle-step at N = 1068 (densus_bench --replay; with AVX2 or the baseline,
+  // about 5 % slower than one fused loop: their gathers do not pay).
   const double lx = box.lx;
   const detail::TouchingPairs pass1 =
       detail::find_touching(k_begin, k_end, first, second, x, y, radius, lx, history, touching);

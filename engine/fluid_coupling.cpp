@@ -116,7 +116,8 @@ void FluidCoupling::refresh(const Scene& s) {
   // Solid area per slab, and with archimedes_sphere_volume the same weighted by 2 d_i/3 (the
   // spheres' volume in a layer of thickness d = 1, drag.hpp).
   const bool spheres = drag_.archimedes && drag_.archimedes_sphere_volume;
-  std::vector<double> area(static_cast<std::size_t>(n), 0.0), sphere(spheres ? n : 0, 0.0);
+  std::vector<double> area(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> sphere(spheres ? static_cast<std::size_t>(n) : 0, 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) {  // bulk and wall grains: all of the solid
     const double y = p.y[i], r = p.radius[i], weight = 4.0 * r / 3.0;
     const int lo = profile_.slab_of(y - r), hi = profile_.slab_of(y + r);

@@ -124,16 +124,10 @@ void Chain::finished(Run& run, int exit_status) {
 }
 
 void link_continuations(std::vector<Chain>& chains) {
-  // One sequence: same file, [[grids]] entry (its header line) and run identity but for I.
-  std::map<std::string, std::vector<Chain*>> sequences;
-  for (Chain& c : chains) {
-    const Point& p = c.point();
-    if (!p.continues_from_higher_I) continue;
-    RunParams q = p.params;
-    q.inertial_number = RunParams{}.inertial_number;
-    sequences[p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys)]
-        .push_back(&c);
-  }
+  std::map<std::string, std::vector<Chain*>> sequences;  // by continuation_sequence
+  for (Chain& c : chains)
+    if (c.point().continues_from_higher_I)
+      sequences[continuation_sequence(c.point())].push_back(&c);
   for (auto& [key, seq] : sequences) {
     std::sort(seq.begin(), seq.end(), [](const Chain* a, const Chain* b) {
       return a->point().params.inertial_number > b->point().params.inertial_number;

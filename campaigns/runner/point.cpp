@@ -180,6 +180,12 @@ std::string duplicate_key(const Point& p) {
 }
 }  // namespace
 
+std::string continuation_sequence(const Point& p) {
+  RunParams q = p.params;
+  q.inertial_number = RunParams{}.inertial_number;
+  return p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys);
+}
+
 std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
   Resolver resolver;
   double runs = 0.0;  // counted before any is built (replicates clamped; checked below)
@@ -201,18 +207,14 @@ std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
   // the state of the next higher I of its sequence (link_continuations). The highest I of a
   // sequence starts fresh, and is the fresh point's run.
   std::map<std::string, std::set<double>> sequence_I;
-  auto sequence_of = [](const Point& p) {
-    RunParams q = p.params;
-    q.inertial_number = RunParams{}.inertial_number;
-    return p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys);
-  };
   for (const Point& p : all)
-    if (p.continues_from_higher_I) sequence_I[sequence_of(p)].insert(p.params.inertial_number);
+    if (p.continues_from_higher_I)
+      sequence_I[continuation_sequence(p)].insert(p.params.inertial_number);
   std::map<std::string, const Point*> seen;
   for (const Point& p : all) {
     std::string key = duplicate_key(p);
     if (p.continues_from_higher_I) {
-      const std::set<double>& I = sequence_I[sequence_of(p)];
+      const std::set<double>& I = sequence_I[continuation_sequence(p)];
       if (const auto above = I.upper_bound(p.params.inertial_number); above != I.end())
         key += "\ncontinues from I=" + std::to_string(*above);
     }

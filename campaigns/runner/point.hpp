@@ -43,6 +43,10 @@ double K_of(double inertial_number, double I_over_J, double alpha);
 /// duplicates (within and across files). Throws InputError listing every problem.
 std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns);
 
+/// The sequence of a continuation = "higher_I" point: its file, [[grids]] entry (header line)
+/// and run identity but for I. Points of one sequence continue each from the next higher I.
+std::string continuation_sequence(const Point& p);
+
 /// Strain a run shears for at most: its free dilation (wet runs only, relax_dilation) and its
 /// strain cap.
 double sheared_strain(const RunParams& p);
