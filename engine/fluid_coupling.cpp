@@ -133,9 +133,10 @@ void FluidCoupling::refresh(const Scene& s) {
   // slabs, fewer at the walls; k = 0 for slabs of height >= d.
   const double dy = profile_.slab_width();
   const int k = std::max(0, static_cast<int>(std::lround(0.5 / dy - 0.5)));
+  // phi of each slab from the solid per slab; returns how many slabs were capped.
   auto band_mean = [&](const std::vector<double>& solid, std::vector<double>& phi) {
     phi.assign(static_cast<std::size_t>(n), 0.0);
-    capped_ = 0;
+    int capped = 0;
     for (int j = 0; j < n; ++j) {
       const int lo = std::max(0, j - k), hi = std::min(n - 1, j + k);
       double sum = 0.0;
@@ -143,14 +144,15 @@ void FluidCoupling::refresh(const Scene& s) {
       double f = sum / (lx_ * dy * (hi - lo + 1));
       if (f > max_volume_fraction) {
         f = max_volume_fraction;
-        ++capped_;
+        ++capped;
       }
       phi[j] = f;
     }
+    return capped;
   };
   std::vector<double> phi_sphere;
   if (spheres) band_mean(sphere, phi_sphere);
-  band_mean(area, phi_);  // last: capped_ counts the area fraction's slabs
+  capped_ = band_mean(area, phi_);  // capped_slabs() counts the area fraction's slabs
   const std::vector<double>& phi_factor = spheres ? phi_sphere : phi_;
   grain_.resize(last_ - first_);
   for (std::size_t i = first_; i < last_; ++i)

@@ -166,24 +166,23 @@ class Resolver {
   }
 };
 
+/// The point's run identity with its I left out (at the default).
+std::string identity_without_I(const Point& p) {
+  RunParams q = p.params;
+  q.inertial_number = RunParams{}.inertial_number;
+  return identity_text(q, p.explicit_keys);
+}
+
 /// What makes two points of one file the same: their run identity, or for a search its target.
 std::string duplicate_key(const Point& p) {
-  std::string k = p.file + "\n" + identity_text(p.params, p.explicit_keys);
-  if (p.control == Control::phi_target) {
-    // The start of a search does not matter; what it searches for does.
-    RunParams q = p.params;
-    q.inertial_number = RunParams{}.inertial_number;
-    k = p.file + "\n" + identity_text(q, p.explicit_keys) +
-        "phi_target=" + std::to_string(p.phi_target);
-  }
-  return k;
+  if (p.control == Control::phi_target)  // the start of a search does not matter; its target does
+    return p.file + "\n" + identity_without_I(p) + "phi_target=" + std::to_string(p.phi_target);
+  return p.file + "\n" + identity_text(p.params, p.explicit_keys);
 }
 }  // namespace
 
 std::string continuation_sequence(const Point& p) {
-  RunParams q = p.params;
-  q.inertial_number = RunParams{}.inertial_number;
-  return p.file + ":" + std::to_string(p.line) + "\n" + identity_text(q, p.explicit_keys);
+  return p.file + ":" + std::to_string(p.line) + "\n" + identity_without_I(p);
 }
 
 std::vector<Point> resolve_points(const std::vector<Campaign>& campaigns) {
