@@ -175,7 +175,7 @@ void FluidCoupling::GrainKicks::resize(std::size_t n) {
 }
 
 void FluidCoupling::KickRecord::resize(std::size_t n) {
-  for (auto* v : {&t, &u, &impulse, &dissipated}) v->resize(n);
+  for (auto* v : {&t, &u, &impulse}) v->resize(n);
 }
 
 void FluidCoupling::set_half_step(const Scene& s, double h) {
@@ -224,96 +224,205 @@ struct ProfileAt {
   }
 };
 
-/// The kick of n grains, arrays from the first bulk grain: the loop of kick_grains without its
-/// sums and deposits, so that it vectorises (engine/simd.hpp; measured at 1000 grains, I/J =
-/// 10: 33 -> 26 ns per particle-step of the whole wet step). With `Record`, each grain's height
-/// in slab units t, u_f, impulse J_x and dissipation D are stored for those.
-template <bool Record>
-DENSUS_SIMD_CLONES void drag_kick(
-    std::size_t n, const ProfileAt at, const double* __restrict y, double* __restrict vx,
-    double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
-    const double* __restrict c, const double* __restrict k, const double* __restrict j_slip,
-    const double* __restrict j_force, const double* __restrict d_slip,
-    const double* __restrict d_cross, const double* __restrict d_force, double* __restrict t_out,
+/// Per-grain kick coefficients (GrainKicks) as restrict pointers for the loops below.
+struct Coefficients {
+  const double *__restrict c, *__restrict k, *__restrict j_slip, *__restrict j_force,
+      *__restrict d_slip, *__restrict d_cross, *__restrict d_force;
+};
+
+template <class GrainKicks>
+Coefficients coefficients_of(const GrainKicks& g) {
+  return {g.c.data(),      g.k.data(),       g.j_slip.data(), g.j_force.data(),
+          g.d_slip.data(), g.d_cross.data(), g.d_force.data()};
+}
+
+/// What a recorded kick leaves of grain i: its impulse J_x and its dissipation D (x and y),
+/// from the slips s and the other forces f (the ledger's coefficients, see set_half_step).
+[[gnu::always_inline]] inline double kick_impulse(const Coefficients& g, std::size_t i,
+                                                  double sx, double f_x) {
+  return sx * g.j_slip[i] + f_x * g.j_force[i];
+}
+[[gnu::always_inline]] inline double kick_dissipation(const Coefficients& g, std::size_t i,
+                                                      double sx, double sy, double f_x,
+                                                      double f_y) {
+  return sx * (sx * g.d_slip[i] - f_x * g.d_cross[i]) + f_x * f_x * g.d_force[i] +
+         sy * (sy * g.d_slip[i] - f_y * g.d_cross[i]) + f_y * f_y * g.d_force[i];
+}
+
+/// The ledger's sums of a recorded kick over n grains: D, J_x and u J_x.
+struct LedgerSums {
+  double dissipated = 0.0, impulse = 0.0, work = 0.0;
+};
+/// In kLanes interleaved partial sums (grain a into lane a % kLanes), added in lane order at
+/// the end: a sum in grain order is a chain of dependent additions (~4 cycles a grain), these
+/// vectorise. The lanes are explicit, so every machine adds in the same order: the same bits
+/// whatever its vector width. (The ledger only: nothing of the trajectory reads it.)
+LedgerSums ledger_sums(std::size_t n, const double* __restrict dissipated,
+                       const double* __restrict impulse, const double* __restrict u) {
+  constexpr std::size_t kLanes = 8;
+  double d[kLanes] = {}, j[kLanes] = {}, w[kLanes] = {};
+  std::size_t a = 0;
+  for (; a + kLanes <= n; a += kLanes)
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      d[l] += dissipated[a + l];
+      j[l] += impulse[a + l];
+      w[l] += u[a + l] * impulse[a + l];
+    }
+  for (std::size_t l = 0; a < n; ++a, ++l) {
+    d[l] += dissipated[a];
+    j[l] += impulse[a];
+    w[l] += u[a] * impulse[a];
+  }
+  LedgerSums sums;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    sums.dissipated += d[l];
+    sums.impulse += j[l];
+    sums.work += w[l];
+  }
+  return sums;
+}
+
+/// Steps 1-4 for n grains, arrays from the first bulk grain (FluidCoupling::open_step): each
+/// line is the arithmetic of the separate loops it replaces (the recorded kick, the drift of x
+/// folded into [0, lx) and of y, the copy, the predictor kick), so the bits are theirs; one
+/// pass instead of six, and vectorised (engine/simd.hpp). `before` is the profile of the
+/// opening kick, `after` the one synced to the moved walls.
+DENSUS_SIMD_CLONES void open_kicks(
+    std::size_t n, const ProfileAt before, const ProfileAt after, double dt, double lx,
+    const Coefficients g, double* __restrict x, double* __restrict y, double* __restrict vx,
+    double* __restrict vy, double* __restrict saved_x, double* __restrict saved_y,
+    double* __restrict fx, double* __restrict fy, double* __restrict t_out,
     double* __restrict u_out, double* __restrict impulse_out,
     double* __restrict dissipated_out) {
   for (std::size_t i = 0; i < n; ++i) {
+    const double f_x = fx[i], f_y = fy[i], c = g.c[i], k = g.k[i];
+    // Opening kick. Slip; the fluid has u_y = 0 (or the affine dilation, set_follow_dilation).
+    const double t = before.t(y[i]);
+    const double u = before.u(t);
+    const double sx = u - vx[i], sy = before.dilation_rate * (y[i] - before.y_bottom) - vy[i];
+    t_out[i] = t;  // the record of the kick
+    u_out[i] = u;
+    impulse_out[i] = kick_impulse(g, i, sx, f_x);
+    dissipated_out[i] = kick_dissipation(g, i, sx, sy, f_x, f_y);
+    const double wx = vx[i] + (f_x + c * sx) * k;
+    const double wy = vy[i] + (f_y + c * sy) * k;
+    // Drift, x folded into [0, lx) as Box::fold_x.
+    const double xn = x[i] + wx * dt;
+    double shift = 0.0;
+    if (xn >= lx) shift = lx;
+    if (xn < 0.0) shift = -lx;
+    x[i] = xn - shift;
+    const double yn = y[i] + wy * dt;
+    y[i] = yn;
+    saved_x[i] = wx;
+    saved_y[i] = wy;
+    // Predictor kick at the new height, same F(t).
+    const double t1 = after.t(yn);
+    const double u1 = after.u(t1);
+    const double px = u1 - wx, py = after.dilation_rate * (yn - after.y_bottom) - wy;
+    vx[i] = wx + (f_x + c * px) * k;
+    vy[i] = wy + (f_y + c * py) * k;
+    fx[i] = 0.0;
+    fy[i] = 0.0;
+  }
+}
+
+/// Step 7 for n grains: v = saved, then the recorded closing kick (the restore is fused in, as
+/// in the dry step's kick_from).
+DENSUS_SIMD_CLONES void close_kick(std::size_t n, const ProfileAt at, const Coefficients g,
+                                   const double* __restrict y, double* __restrict vx,
+                                   double* __restrict vy, const double* __restrict saved_x,
+                                   const double* __restrict saved_y,
+                                   const double* __restrict fx, const double* __restrict fy,
+                                   double* __restrict t_out, double* __restrict u_out,
+                                   double* __restrict impulse_out,
+                                   double* __restrict dissipated_out) {
+  for (std::size_t i = 0; i < n; ++i) {
     const double t = at.t(y[i]);
     const double u = at.u(t);
-    // Slip; the fluid has u_y = 0 (or the affine dilation, see set_follow_dilation).
-    const double sx = u - vx[i], sy = at.dilation_rate * (y[i] - at.y_bottom) - vy[i];
-    const double f_x = fx[i], f_y = fy[i];
-    if constexpr (Record) {
-      t_out[i] = t;
-      u_out[i] = u;
-      impulse_out[i] = sx * j_slip[i] + f_x * j_force[i];
-      dissipated_out[i] = sx * (sx * d_slip[i] - f_x * d_cross[i]) + f_x * f_x * d_force[i] +
-                          sy * (sy * d_slip[i] - f_y * d_cross[i]) + f_y * f_y * d_force[i];
-    }
-    vx[i] += (f_x + c[i] * sx) * k[i];
-    vy[i] += (f_y + c[i] * sy) * k[i];
+    const double wx = saved_x[i], wy = saved_y[i], f_x = fx[i], f_y = fy[i];
+    const double sx = u - wx, sy = at.dilation_rate * (y[i] - at.y_bottom) - wy;
+    t_out[i] = t;  // the record of the kick
+    u_out[i] = u;
+    impulse_out[i] = kick_impulse(g, i, sx, f_x);
+    dissipated_out[i] = kick_dissipation(g, i, sx, sy, f_x, f_y);
+    vx[i] = wx + (f_x + g.c[i] * sx) * g.k[i];
+    vy[i] = wy + (f_y + g.c[i] * sy) * g.k[i];
   }
 }
 }  // namespace
 
-template <bool Record>
-void FluidCoupling::kick_grains(Scene& s, KickRole role) {
+void FluidCoupling::open_step(Scene& s, HalfStep& half) {
+  const double h = 0.5 * s.dt;
+  if (h != h_) set_half_step(s, h);
+  const ProfileAt before{node_u_.data(), y_bottom_, slabs_per_height_, dilation_rate_,
+                         profile_.n_slabs()};
+  node_u_before_.swap(node_u_);  // `before` keeps pointing at these values
+  sync_walls(s);
+  const ProfileAt after{node_u_.data(), y_bottom_, slabs_per_height_, dilation_rate_,
+                        profile_.n_slabs()};
+  Particles& p = s.particles;
+  Forces& f = s.forces;
+  const std::size_t n = last_ - first_, b = first_;
+  half.vx.resize(n);
+  half.vy.resize(n);
+  record_.resize(n);
+  dissipated_.resize(n);
+  open_kicks(n, before, after, s.dt, s.box.lx, coefficients_of(grain_), p.x.data() + b, p.y.data() + b,
+             p.vx.data() + b, p.vy.data() + b, half.vx.data(), half.vy.data(), f.fx.data() + b,
+             f.fy.data() + b, record_.t.data(), record_.u.data(), record_.impulse.data(),
+             dissipated_.data());
+  record_kick(s, dissipated_, false);
+}
+
+void FluidCoupling::close_step(Scene& s, const HalfStep& half) {
+  const double h = 0.5 * s.dt;
+  if (h != h_) set_half_step(s, h);
+  const ProfileAt at{node_u_.data(), y_bottom_, slabs_per_height_, dilation_rate_,
+                     profile_.n_slabs()};
   Particles& p = s.particles;
   const Forces& f = s.forces;
   const std::size_t n = last_ - first_, b = first_;
-  const GrainKicks& g = grain_;
-  const ProfileAt at{node_u_.data(), y_bottom_, slabs_per_height_, dilation_rate_,
-                     profile_.n_slabs()};
-  KickRecord& r = record_;
-  if (Record) r.resize(n);
-  drag_kick<Record>(n, at, p.y.data() + b, p.vx.data() + b, p.vy.data() + b, f.fx.data() + b,
-                    f.fy.data() + b, g.c.data(), g.k.data(), g.j_slip.data(), g.j_force.data(),
-                    g.d_slip.data(), g.d_cross.data(), g.d_force.data(), r.t.data(),
-                    r.u.data(), r.impulse.data(), r.dissipated.data());
-  if constexpr (Record) {
-    // The sums in grain order, as one loop would add them.
-    const double inv_dt = 1.0 / s.dt;
-    double dissipated = 0.0, work = 0.0, impulse = 0.0;
-    for (std::size_t a = 0; a < n; ++a) {
-      const double jx = r.impulse[a];
-      dissipated += r.dissipated[a];
-      impulse += jx;
-      work += r.u[a] * jx;
-    }
-    // Deposits: the step's mean force J/dt at the grain's height, with its share of d(J/dt)/du:
-    // two recorded half kicks per step, each c h/dt = c/2 for the slow response (see the
-    // header). The closing kick's are held; the opening kick makes them with its own.
-    if (role == KickRole::closing) {
-      flush_held();  // (none in a step: the opening kick made them)
-      std::swap(held_, record_);
-      held_inv_dt_ = inv_dt;
-      has_held_ = true;
-    } else {
-      for (std::size_t a = 0; a < n; ++a) {
-        const double t = r.t[a], u = r.u[a], f = r.impulse[a] * inv_dt, half_c = 0.5 * g.c[a];
-        if (has_held_ && held_.t[a] == t && held_.u[a] == u) {  // the same deposit point
-          profile_.deposit_at_height(t, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
-        } else {
-          if (has_held_)
-            profile_.deposit_at_height(held_.t[a], held_.impulse[a] * held_inv_dt_, half_c,
-                                       held_.u[a]);
-          profile_.deposit_at_height(t, f, half_c, u);
-        }
-      }
-      has_held_ = false;
-    }
-    sum_dissipated_ += dissipated;
-    sum_work_ += work;
-    sum_impulse_ += impulse;
-  }
+  record_.resize(n);
+  dissipated_.resize(n);
+  close_kick(n, at, coefficients_of(grain_), p.y.data() + b, p.vx.data() + b, p.vy.data() + b,
+             half.vx.data(), half.vy.data(), f.fx.data() + b, f.fy.data() + b,
+             record_.t.data(), record_.u.data(), record_.impulse.data(), dissipated_.data());
+  record_kick(s, dissipated_, true);
 }
 
-void FluidCoupling::kick(Scene& s, double h, KickRole role) {
-  if (h != h_) set_half_step(s, h);
-  if (role == KickRole::predictor)
-    kick_grains<false>(s, role);
-  else
-    kick_grains<true>(s, role);
+void FluidCoupling::record_kick(const Scene& s, const std::vector<double>& dissipated_of,
+                                bool closing) {
+  const KickRecord& r = record_;
+  const GrainKicks& g = grain_;
+  const std::size_t n = r.t.size();
+  const double inv_dt = 1.0 / s.dt;
+  const LedgerSums sums = ledger_sums(n, dissipated_of.data(), r.impulse.data(), r.u.data());
+  // Deposits: the step's mean force J/dt at the grain's height, with its share of d(J/dt)/du:
+  // two recorded half kicks per step, each c h/dt = c/2 for the slow response (see the
+  // header). The closing kick's are held; the opening kick makes them with its own.
+  if (closing) {
+    flush_held();  // (none in a step: the opening kick made them)
+    std::swap(held_, record_);
+    held_inv_dt_ = inv_dt;
+    has_held_ = true;
+  } else {
+    for (std::size_t a = 0; a < n; ++a) {
+      const double t = r.t[a], u = r.u[a], f = r.impulse[a] * inv_dt, half_c = 0.5 * g.c[a];
+      if (has_held_ && held_.t[a] == t && held_.u[a] == u) {  // the same deposit point
+        profile_.deposit_at_height(t, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
+      } else {
+        if (has_held_)
+          profile_.deposit_at_height(held_.t[a], held_.impulse[a] * held_inv_dt_, half_c,
+                                     held_.u[a]);
+        profile_.deposit_at_height(t, f, half_c, u);
+      }
+    }
+    has_held_ = false;
+  }
+  sum_dissipated_ += sums.dissipated;
+  sum_work_ += sums.work;
+  sum_impulse_ += sums.impulse;
 }
 
 void FluidCoupling::end_step(const Scene& s) {

@@ -6,16 +6,22 @@
 ///
 /// Owned by StepPipeline::fluid, null when the run is dry (eta_f = 0): the dry step then runs
 /// exactly as without this file. The integrator calls, in each step (see integrator.hpp):
-///     kick(opening)    first half kick      -> J, D, u J into the step ledger; J/dt, c/2 and
-///                                              the u_f felt deposited (with the last step's
-///                                              held ones)
-///     sync_walls       after the drift      -> no-slip planes and velocities of the profile
-///     kick(predictor)  predictor half kick  -> velocity only
+///     open_step        in one pass over the grains:
+///                        the opening half kick  -> J, D, u J into the step ledger; J/dt, c/2
+///                                                  and the u_f felt deposited (with the last
+///                                                  step's held ones)
+///                        the drift, the save of the half-step velocity
+///                        sync_walls             -> no-slip planes and velocities of the profile
+///                                                  (the caller has moved the walls)
+///                        the predictor half kick -> velocity only
 ///     (compute_forces: sync_walls, wall_power into injected_power, dissipated_power)
-///     kick(closing)    correcting half kick -> J, D, u J; J/dt, c/2, u_f held
+///     close_step       correcting half kick from the saved velocity -> J, D, u J; J/dt, c/2,
+///                      u_f held
 ///     end_step       closes the ledger; FluidProfile::end_step (a solve every profile_every
 ///                    steps, by default every step); phi(y) and the c_i are refreshed every
 ///                    refresh_every steps (default 200).
+/// The fused passes compute what the separate kicks, drift and copies would, operation for
+/// operation: the same bits (the dry step's passes are fused the same way, integrator.cpp).
 ///
 /// Viscosities. The paper has one fluid: FluidParams::viscosity (the profile's stress) equals
 /// DragParams::viscosity (the drag's eta_f). They may differ, to separate the fluid's own
@@ -121,6 +127,7 @@
 namespace densus {
 
 struct Scene;
+struct HalfStep;
 
 class FluidCoupling {
  public:
@@ -135,16 +142,19 @@ class FluidCoupling {
   FluidCoupling(const FluidParams& fluid, const DragParams& drag, const Scene& s,
                 int refresh_every = 0);
 
-  /// Which half kick of the velocity-Verlet step (integrator.hpp): the opening and closing
-  /// kicks are the trajectory's and are recorded; the predictor's is discarded.
-  enum class KickRole { opening, predictor, closing };
-
   /// Sets the profile's no-slip planes (wall body heights) and wall x-velocities.
   void sync_walls(const Scene& s);
-  /// Translational half kick of the bulk grains over h with the exact drag (see above). A
-  /// recorded kick adds J, D and u J to the step ledger and deposits J/dt into the profile
-  /// (the closing kick's are held for the next opening kick, see "One deposit a step").
-  void kick(Scene& s, double h, KickRole role);
+  /// Steps 1-4 of the step for the bulk grains' translation (integrator.hpp), in one pass: the
+  /// recorded opening half kick over dt/2 with the exact drag (see above) and the profile as it
+  /// was, the drift over dt, the half-step velocities saved into half.vx, half.vy, then
+  /// sync_walls to the walls the caller has already moved and the predictor half kick. The
+  /// bulk grains' fx and fy are left zero (the predictor is the last reader of F(t)). The
+  /// opening kick adds J, D and u J to the step ledger and deposits J/dt into the profile,
+  /// with the last closing kick's held deposits (see "One deposit a step").
+  void open_step(Scene& s, HalfStep& half);
+  /// Step 7 for the bulk grains' translation: v = the saved half-step velocity, then the
+  /// recorded closing half kick with F(t + dt). Its deposits are held for the next opening.
+  void close_step(Scene& s, const HalfStep& half);
   /// Ends the step: closes the ledger (powers over s.dt), advances the profile, and refreshes
   /// phi and the c_i every refresh_every steps.
   void end_step(const Scene& s);
@@ -200,15 +210,16 @@ class FluidCoupling {
     std::vector<double> c, k, j_slip, j_force, d_slip, d_cross, d_force;
     void resize(std::size_t n);
   };
-  /// What a recorded kick leaves per grain for the ledger and the deposits (kick_grains).
+  /// What a recorded kick leaves per grain for the deposits (open_step, close_step).
   struct KickRecord {
-    std::vector<double> t, u, impulse, dissipated;
+    std::vector<double> t, u, impulse;
     void resize(std::size_t n);
   };
   /// Recomputes every grain's kick coefficients from its c for a half kick of h.
   void set_half_step(const Scene& s, double h);
-  template <bool Record>
-  void kick_grains(Scene& s, KickRole role);
+  /// The ledger's sums of a recorded kick (its dissipation per grain in `dissipated`), and
+  /// its deposits: made with the held ones at the opening, held at the closing.
+  void record_kick(const Scene& s, const std::vector<double>& dissipated, bool closing);
   /// Deposits the held kick of each grain as a kick of its own, and holds none.
   void flush_held();
   /// Copies u_f at the nodes and the slab geometry for the kicks (after any profile change).
@@ -221,6 +232,8 @@ class FluidCoupling {
   std::vector<double> phi_;
   GrainKicks grain_;
   KickRecord record_;  ///< scratch of a recorded kick
+  std::vector<double> dissipated_;  ///< its D per grain, scratch for the ledger's sum
+  std::vector<double> node_u_before_;  ///< u_f at the nodes before open_step's sync_walls
   KickRecord held_;  ///< the last closing kick's record, its deposits not yet made
   bool has_held_ = false;
   double held_inv_dt_ = 0.0;  ///< 1/dt of that kick

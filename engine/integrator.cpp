@@ -58,15 +58,10 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
 
 namespace {
 
-// The dry kicks, one component at a time: loops over __restrict pointer parameters, so that GCC
+// The plain kicks (dry translation, and rotation in every step), one component at a time: loops
+// over __restrict pointer parameters, so that GCC
 // vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
 // vectors' data pointers would otherwise be reloaded after every store).
-/// v += f inv h
-DENSUS_SIMD_CLONES
-void kick(std::size_t n, double h, double* __restrict v, const double* __restrict f,
-          const double* __restrict inv) {
-  for (std::size_t i = 0; i < n; ++i) v[i] += f[i] * inv[i] * h;
-}
 /// v = saved + f inv h: the closing kick from the saved half step (the same arithmetic as
 /// restoring v = saved, then v += f inv h).
 DENSUS_SIMD_CLONES
@@ -79,7 +74,8 @@ void kick_from(std::size_t n, double h, double* __restrict v, const double* __re
 // component instead of three, with the same arithmetic, so bit-identical to the separate loops:
 //   dv = f inv h;  saved = v + dv (half step);  q += saved dt;  v = saved + dv (predicted);
 //   f = 0, since the predictor is the last reader of F(t) (the forces are recomputed next).
-/// x component: the drift folds x into [0, lx) as drift_x does.
+/// x component: the drift folds x into [0, lx) as Box::fold_x, written as a select of the shift
+/// so that GCC vectorises it (x - lx, x + lx or x - 0: the same bits as fold_x).
 DENSUS_SIMD_CLONES
 void open_x(std::size_t n, double h, double dt, double lx, double* __restrict x,
             double* __restrict v, double* __restrict saved, double* __restrict f,
@@ -110,7 +106,8 @@ void open_y(std::size_t n, double h, double dt, double* __restrict y, double* __
     f[i] = 0.0;
   }
 }
-/// Rotation: kicks only (the orientation is not tracked).
+/// Rotation: kicks only (the orientation is not tracked); no drag on it in the paper, so the wet
+/// step uses it too.
 DENSUS_SIMD_CLONES
 void open_rotation(std::size_t n, double h, double* __restrict w, double* __restrict saved,
                    double* __restrict torque, const double* __restrict inv) {
@@ -172,25 +169,6 @@ void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half
   });
 }
 
-/// x = fold(x + v dt) over n grains: Box::fold_x written as a select of the shift, so that GCC
-/// vectorises it (x - lx, x - (-lx) = x + lx or x - 0 = x: the same bits as fold_x).
-DENSUS_SIMD_CLONES
-void drift_x(std::size_t n, double dt, double lx, double* __restrict x,
-             const double* __restrict v) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xn = x[i] + v[i] * dt;
-    double shift = 0.0;
-    if (xn >= lx) shift = lx;
-    if (xn < 0.0) shift = -lx;
-    x[i] = xn - shift;
-  }
-}
-/// y += v dt over n grains.
-DENSUS_SIMD_CLONES
-void drift_y(std::size_t n, double dt, double* __restrict y, const double* __restrict v) {
-  for (std::size_t i = 0; i < n; ++i) y[i] += v[i] * dt;
-}
-
 /// Renumbers the bulk grains in cell order (NeighbourList::sort_due), in the middle of a dry
 /// step: every per-grain array follows (grains, forces, the saved half-step velocities, the
 /// neighbour list with its history). The wall grains keep their indices. Only in the dry
@@ -214,27 +192,44 @@ void sort_bulk_grains(Scene& s) {
   s.neighbours.renumber(new_index);
 }
 
-/// Half kick with a fluid: translation with the exact drag; no rotational drag in the paper.
-/// (The dry step has its own fused passes: dry_open_step and dry_kick_from.)
-void half_kick(Scene& s, FluidCoupling& fluid, double h, FluidCoupling::KickRole role) {
+/// Steps 1-4 of the wet step: as dry_open_step, with the grains' translation in
+/// FluidCoupling::open_step (the exact drag; the profile synced to the walls between its
+/// kicks); the rotation has no drag in the paper and keeps the dry pass.
+void wet_open_step(Scene& s, FluidCoupling& fluid, double dt) {
+  const double h = 0.5 * dt;
   Particles& p = s.particles;
-  const Forces& f = s.forces;
-  fluid.kick(s, h, role);
-  const std::size_t b = p.bulk_begin;
-  kick(p.bulk_end - b, h, p.omega.data() + b, f.torque.data() + b, p.inv_inertia.data() + b);
-  s.walls.top.vy += s.walls.top_acceleration(s.box) * h;
+  Forces& f = s.forces;
+  HalfStep& half = s.half_step;
+  Walls& w = s.walls;
+  const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
+  w.top.vy += w.top_acceleration(s.box) * h;
+  half.top_vy = w.top.vy;
+  w.impose_shear_velocity();
+  for (WallBody* body : {&w.bottom, &w.top}) {
+    body->x += body->vx * dt;
+    body->y += body->vy * dt;
+  }
+  fluid.open_step(s, half);  // syncs the profile to the moved walls (and half.top_vy)
+  w.top.vy += w.top_acceleration(s.box) * h;
+  half.omega.resize(n);
+  open_rotation(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
+                p.inv_inertia.data() + b);
+  for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
+    std::fill(a->begin(), a->begin() + b, 0.0);
+    std::fill(a->begin() + p.bulk_end, a->end(), 0.0);
+  }
 }
 
-void drift(Scene& s, double dt) {
+/// Step 7 of the wet step: the translation from the saved half step in
+/// FluidCoupling::close_step, the rotation as in dry_kick_from.
+void wet_kick_from(Scene& s, FluidCoupling& fluid, double h) {
   Particles& p = s.particles;
-  const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
-  drift_x(n, dt, s.box.lx, p.x.data() + b, p.vx.data() + b);
-  drift_y(n, dt, p.y.data() + b, p.vy.data() + b);
-  Walls& w = s.walls;
-  for (WallBody* b : {&w.bottom, &w.top}) {
-    b->x += b->vx * dt;
-    b->y += b->vy * dt;
-  }
+  const Forces& f = s.forces;
+  const HalfStep& half = s.half_step;
+  fluid.close_step(s, half);
+  const std::size_t b = p.bulk_begin;
+  kick_from(p.bulk_end - b, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
+            p.inv_inertia.data() + b);
 }
 }  // namespace
 
@@ -247,39 +242,23 @@ void advance(Scene& s, StepPipeline& pipeline) {
   // correct from the half-step velocity with the new ones. This keeps velocity-dependent
   // forces second order (the half-step velocity alone would lag by dt/2: first order).
   HalfStep& half = s.half_step;
-  if (fluid) {
-    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::opening);
-    s.walls.impose_shear_velocity();
-    drift(s, dt);
-    fluid->sync_walls(s);
-    half.top_vy = s.walls.top.vy;
-    half.vx.assign(p.vx.begin() + p.bulk_begin, p.vx.begin() + p.bulk_end);
-    half.vy.assign(p.vy.begin() + p.bulk_begin, p.vy.begin() + p.bulk_end);
-    half.omega.assign(p.omega.begin() + p.bulk_begin, p.omega.begin() + p.bulk_end);
-    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::predictor);
-  } else {  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
+  if (fluid)  // the same fused passes, with the exact drag kick
+    wet_open_step(s, *fluid, dt);
+  else  // dry: kick, drift, save and predictor in one pass (bit-identical), forces cleared
     dry_open_step(s, dt, threads);
-  }
   s.walls.place_grains(p, s.box, threads);
   if (s.neighbours.needs_rebuild(p, s.box, threads)) {
     if (!fluid && !pipeline.lubrication && s.neighbours.sort_due(bulk_count(s)))
       sort_bulk_grains(s);
     s.neighbours.build(p, s.box, threads);
   }
-  if (fluid)
-    compute_forces(s, pipeline);
-  else
-    accumulate_forces(s, pipeline);  // dry_open_step left the forces zero
+  accumulate_forces(s, pipeline);  // the open step left the forces zero
   s.walls.top.vy = half.top_vy;
-  if (fluid) {
-    std::copy(half.vx.begin(), half.vx.end(), p.vx.begin() + p.bulk_begin);
-    std::copy(half.vy.begin(), half.vy.end(), p.vy.begin() + p.bulk_begin);
-    std::copy(half.omega.begin(), half.omega.end(), p.omega.begin() + p.bulk_begin);
-    half_kick(s, *fluid, 0.5 * dt, FluidCoupling::KickRole::closing);
-  } else {  // dry: the restore is fused into the closing kick (bit-identical)
+  if (fluid)  // the restore is fused into the closing kick (bit-identical)
+    wet_kick_from(s, *fluid, 0.5 * dt);
+  else
     dry_kick_from(p, s.forces, 0.5 * dt, half, threads);
-    s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);
-  }
+  s.walls.top.vy += s.walls.top_acceleration(s.box) * (0.5 * dt);
   s.walls.place_grains(p, s.box, threads);
   if (fluid) {
     fluid->end_step(s);

@@ -7,7 +7,7 @@
 //   4. predict     v(t+dt) ~ v(t+dt/2) + F(t)/m dt/2, for the dashpots (second order)
 //   5. neighbours  rebuild when a grain moved more than skin/2 (dry runs of >= 4096 grains
 //                  first renumber the bulk grains in cell order every 50 rebuilds)
-//   6. forces      clear (dry: fused into step 4, the last reader of F(t)), then every enabled
+//   6. forces      clear (fused into step 4, the last reader of F(t)), then every enabled
 //                  term in order; sum the forces on the walls
 //   7. half kick   v(t+dt) = v(t+dt/2) + F(t+dt)/m dt/2
 //   8. fluid       (only with a fluid) close the drag ledger, advance the fluid profile
