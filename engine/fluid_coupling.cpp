@@ -368,10 +368,10 @@ void FluidCoupling::open_step(Scene& s, HalfStep& half) {
   half.vy.resize(n);
   record_.resize(n);
   dissipated_.resize(n);
-  open_kicks(n, before, after, s.dt, s.box.lx, coefficients_of(grain_), p.x.data() + b, p.y.data() + b,
-             p.vx.data() + b, p.vy.data() + b, half.vx.data(), half.vy.data(), f.fx.data() + b,
-             f.fy.data() + b, record_.t.data(), record_.u.data(), record_.impulse.data(),
-             dissipated_.data());
+  open_kicks(n, before, after, s.dt, s.box.lx, coefficients_of(grain_), p.x.data() + b,
+             p.y.data() + b, p.vx.data() + b, p.vy.data() + b, half.vx.data(), half.vy.data(),
+             f.fx.data() + b, f.fy.data() + b, record_.t.data(), record_.u.data(),
+             record_.impulse.data(), dissipated_.data());
   record_kick(s, dissipated_, false);
 }
 
