@@ -96,12 +96,16 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
       fr.rms_mu += r_mu[k] * r_mu[k];
       fr.mean_phi += r_phi[k];
       fr.mean_mu += r_mu[k];
+      fr.offset_phi -= r_phi[k] * points.phi_err[k];  // r = (model - data)/err
+      fr.offset_mu -= r_mu[k] * points.mu_err[k];
     }
     const double m = static_cast<double>(fr.n);
     fr.rms_phi = std::sqrt(fr.rms_phi / m);
     fr.rms_mu = std::sqrt(fr.rms_mu / m);
     fr.mean_phi /= m;
     fr.mean_mu /= m;
+    fr.offset_phi /= m;
+    fr.offset_mu /= m;
     rep.families.push_back(fr);
   }
 

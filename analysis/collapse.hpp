@@ -13,8 +13,10 @@
 //     spread_chi2_red = sum chi2_b / sum dof is ~1 when the families sit on a common curve,
 //     even one that Eqs. 6-7 describe imperfectly (a shared misfit cancels in rbar_f - rbar),
 //     and >> 1 when families at the same K differ.
-//  3. Per family: the rms and the mean of its normalised residuals (reported, for figures and
-//     diagnosis; not part of the verdict).
+//  3. Per family: the rms and the mean of its normalised residuals, and its mean offset
+//     data - model in the units of phi and mu (reported, for figures and diagnosis; not part
+//     of the verdict: the offset says how far a family sits from the others, which a spread in
+//     units of the errors does not).
 //
 // Pass criterion (all three must hold; thresholds in CollapseCriterion):
 //  (a) spread_chi2_red <= max_spread_chi2_red (default 2): families agree at equal K;
@@ -45,6 +47,7 @@ struct FamilyResiduals {
   std::size_t n = 0;
   double rms_phi = 0.0, rms_mu = 0.0;    ///< rms of (model - data)/err
   double mean_phi = 0.0, mean_mu = 0.0;  ///< mean of (model - data)/err
+  double offset_phi = 0.0, offset_mu = 0.0;  ///< mean of data - model [phi], [mu]
 };
 
 struct CollapseReport {

@@ -143,8 +143,11 @@ void write_collapse_families(const std::string& path, const std::vector<std::str
   std::vector<std::vector<std::string>> rows;
   for (const auto& f : r.families)
     rows.push_back({format_number(f.I_over_J), std::to_string(f.n), format_number(f.rms_phi),
-                    format_number(f.rms_mu), format_number(f.mean_phi), format_number(f.mean_mu)});
-  write_table(path, comments, {"I_over_J", "n", "rms_phi", "rms_mu", "mean_phi", "mean_mu"}, rows);
+                    format_number(f.rms_mu), format_number(f.mean_phi), format_number(f.mean_mu),
+                    format_number(f.offset_phi), format_number(f.offset_mu)});
+  write_table(path, comments, {"I_over_J", "n", "rms_phi", "rms_mu", "mean_phi", "mean_mu",
+                                "offset_phi", "offset_mu"},
+              rows);
 }
 
 }  // namespace densus::analysis

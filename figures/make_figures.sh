@@ -88,7 +88,8 @@ inputs_of() {
       "curves_phi.tsv:phi,f_tau_eq67+,f_p_eq67+" "constants.tsv:name" ;;
     speed_error) echo "speed_error.tsv:$SPEED" ;;
     report) echo "constants.tsv:name" "collapse.tsv:name" \
-      "collapse_families.tsv:I_over_J+,n,rms_phi,rms_mu,mean_phi,mean_mu" "meta.tsv" ;;
+      "collapse_families.tsv:I_over_J+,n,rms_phi,rms_mu,mean_phi,mean_mu,offset_phi,offset_mu" \
+      "meta.tsv" ;;
   esac
 }
 # Text columns: never checked as numbers. Curves may hold a few non-finite rows (beyond phi_c).

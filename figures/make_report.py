@@ -293,10 +293,12 @@ def main(argv):
     ])
     if fam_rows:
         d.table(["I/J", "points", "rms residual φ", "rms residual μ", "mean residual φ",
-                 "mean residual μ"],
+                 "mean residual μ", "offset φ", "offset μ"],
                 [[r["I_over_J"], r["n"], g(float(r["rms_phi"])), g(float(r["rms_mu"])),
-                  g(float(r["mean_phi"])), g(float(r["mean_mu"]))] for r in fam_rows])
-        d.p("Residuals in units of each point's standard error.")
+                  g(float(r["mean_phi"])), g(float(r["mean_mu"])),
+                  g(float(r["offset_phi"])), g(float(r["offset_mu"]))] for r in fam_rows])
+        d.p("Residuals (model − data) in units of each point's standard error; offsets: the "
+            "family's mean of data − fit, in units of φ and μ.")
 
     d.h(2, "Other fits")
     rows = []

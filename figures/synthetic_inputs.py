@@ -211,10 +211,12 @@ def fit_tables(rng, d, pts):
            ["n_families", len(FAMILIES)], ["max_spread_chi2_red", 2], ["max_chi2_red", 3],
            ["max_ratio_to_alternatives", 0.5], ["bin_width_decades", 0.25]]
     write(os.path.join(d, "collapse.tsv"), ["name", "value"], col, note + [verdict])
-    fam = [[r, "8", 1.0 + 0.1 * k, 0.9 + 0.05 * k, 0.01 * (k - 2), -0.02 * (k - 3)]
+    fam = [[r, "8", 1.0 + 0.1 * k, 0.9 + 0.05 * k, 0.01 * (k - 2), -0.02 * (k - 3),
+            -0.0001 * (k - 2), 0.0005 * (k - 3)]
            for k, r in enumerate(FAMILIES)]
     write(os.path.join(d, "collapse_families.tsv"),
-          ["I_over_J", "n", "rms_phi", "rms_mu", "mean_phi", "mean_mu"], fam, note)
+          ["I_over_J", "n", "rms_phi", "rms_mu", "mean_phi", "mean_mu", "offset_phi",
+           "offset_mu"], fam, note)
 
     a, pc, b, mc, mf, sk = (c[k][0] for k in ("alpha", "phi_c", "b", "mu_c", "mu_F", "sqrt_K0"))
     Ks = [J + a * I * I for I, J in ((p["I"], p["J"]) for p in pts)]

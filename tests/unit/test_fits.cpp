@@ -241,6 +241,13 @@ TEST(Collapse, FailsForSmallFamilyOffsets) {
   const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
   EXPECT_FALSE(r.pass) << r.verdict;
   EXPECT_GT(r.spread_chi2_red, r.criterion.max_spread_chi2_red) << r.verdict;
+  // Each family's offset, in the units of phi: +-0.002 about the shared fit (whose phi_c is
+  // their mean, three families of each sign), and none in mu, which phi_c does not enter.
+  ASSERT_EQ(r.families.size(), families_I_over_J.size());
+  for (std::size_t f = 0; f < r.families.size(); ++f) {
+    EXPECT_NEAR(r.families[f].offset_phi, f % 2 ? 0.002 : -0.002, 0.0005) << "family " << f;
+    EXPECT_NEAR(r.families[f].offset_mu, 0.0, 0.002) << "family " << f;
+  }
 }
 
 // ---------------------------------------------------------------- Eq. 8, Fig. 3c, Fig. 1
