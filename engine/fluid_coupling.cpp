@@ -372,7 +372,7 @@ void FluidCoupling::open_step(Scene& s, HalfStep& half) {
              p.y.data() + b, p.vx.data() + b, p.vy.data() + b, half.vx.data(), half.vy.data(),
              f.fx.data() + b, f.fy.data() + b, record_.t.data(), record_.u.data(),
              record_.impulse.data(), dissipated_.data());
-  record_kick(s, dissipated_, false);
+  record_kick(s, false);
 }
 
 void FluidCoupling::close_step(Scene& s, const HalfStep& half) {
@@ -388,16 +388,15 @@ void FluidCoupling::close_step(Scene& s, const HalfStep& half) {
   close_kick(n, at, coefficients_of(grain_), p.y.data() + b, p.vx.data() + b, p.vy.data() + b,
              half.vx.data(), half.vy.data(), f.fx.data() + b, f.fy.data() + b,
              record_.t.data(), record_.u.data(), record_.impulse.data(), dissipated_.data());
-  record_kick(s, dissipated_, true);
+  record_kick(s, true);
 }
 
-void FluidCoupling::record_kick(const Scene& s, const std::vector<double>& dissipated_of,
-                                bool closing) {
+void FluidCoupling::record_kick(const Scene& s, bool closing) {
   const KickRecord& r = record_;
   const GrainKicks& g = grain_;
   const std::size_t n = r.t.size();
   const double inv_dt = 1.0 / s.dt;
-  const LedgerSums sums = ledger_sums(n, dissipated_of.data(), r.impulse.data(), r.u.data());
+  const LedgerSums sums = ledger_sums(n, dissipated_.data(), r.impulse.data(), r.u.data());
   // Deposits: the step's mean force J/dt at the grain's height, with its share of d(J/dt)/du:
   // two recorded half kicks per step, each c h/dt = c/2 for the slow response (see the
   // header). The closing kick's are held; the opening kick makes them with its own.

@@ -22,6 +22,8 @@
 ///                    refresh_every steps (default 200).
 /// The fused passes compute what the separate kicks, drift and copies would, operation for
 /// operation: the same bits (the dry step's passes are fused the same way, integrator.cpp).
+/// The ledger's sums over the grains are taken in eight fixed lanes, which vectorise (the same
+/// bits on every machine; nothing of the trajectory reads them).
 ///
 /// Viscosities. The paper has one fluid: FluidParams::viscosity (the profile's stress) equals
 /// DragParams::viscosity (the drag's eta_f). They may differ, to separate the fluid's own
@@ -217,9 +219,9 @@ class FluidCoupling {
   };
   /// Recomputes every grain's kick coefficients from its c for a half kick of h.
   void set_half_step(const Scene& s, double h);
-  /// The ledger's sums of a recorded kick (its dissipation per grain in `dissipated`), and
-  /// its deposits: made with the held ones at the opening, held at the closing.
-  void record_kick(const Scene& s, const std::vector<double>& dissipated, bool closing);
+  /// The ledger's sums of the kick just recorded (record_, dissipated_), and its deposits:
+  /// made with the held ones at the opening, held at the closing.
+  void record_kick(const Scene& s, bool closing);
   /// Deposits the held kick of each grain as a kick of its own, and holds none.
   void flush_held();
   /// Copies u_f at the nodes and the slab geometry for the kicks (after any profile change).

@@ -59,9 +59,9 @@ void compute_forces(Scene& s, StepPipeline& pipeline) {
 namespace {
 
 // The plain kicks (dry translation, and rotation in every step), one component at a time: loops
-// over __restrict pointer parameters, so that GCC
-// vectorises them (it drops the __restrict of local pointers once inlined into advance, and the
-// vectors' data pointers would otherwise be reloaded after every store).
+// over __restrict pointer parameters, so that GCC vectorises them (it drops the __restrict of
+// local pointers once inlined into advance, and the vectors' data pointers would otherwise be
+// reloaded after every store).
 /// v = saved + f inv h: the closing kick from the saved half step (the same arithmetic as
 /// restoring v = saved, then v += f inv h).
 DENSUS_SIMD_CLONES
@@ -120,6 +120,29 @@ void open_rotation(std::size_t n, double h, double* __restrict w, double* __rest
   }
 }
 
+/// Steps 1-3 for the wall bodies: the top wall's opening half kick (its velocity saved for
+/// step 7), the imposed shear velocities, the drift. The top wall's two half kicks use F(t)
+/// (top.fy), so they commute with the grains'; its predictor kick is the caller's.
+void open_walls(Scene& s, double dt) {
+  Walls& w = s.walls;
+  w.top.vy += w.top_acceleration(s.box) * (0.5 * dt);
+  s.half_step.top_vy = w.top.vy;
+  w.impose_shear_velocity();
+  for (WallBody* body : {&w.bottom, &w.top}) {
+    body->x += body->vx * dt;
+    body->y += body->vy * dt;
+  }
+}
+
+/// Zeroes the forces of the wall grains, outside the bulk range (the open passes zero the
+/// bulk's).
+void clear_wall_grain_forces(const Particles& p, Forces& f) {
+  for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
+    std::fill(a->begin(), a->begin() + p.bulk_begin, 0.0);
+    std::fill(a->begin() + p.bulk_end, a->end(), 0.0);
+  }
+}
+
 /// Steps 1-4 of the dry step for the bulk grains and the wall bodies, leaving s.forces zero.
 void dry_open_step(Scene& s, double dt, int threads) {
   const double h = 0.5 * dt;
@@ -131,14 +154,7 @@ void dry_open_step(Scene& s, double dt, int threads) {
   half.vx.resize(n);
   half.vy.resize(n);
   half.omega.resize(n);
-  // The top wall's two half kicks use F(t) (top.fy), so they commute with the bulk's.
-  w.top.vy += w.top_acceleration(s.box) * h;
-  half.top_vy = w.top.vy;
-  w.impose_shear_velocity();
-  for (WallBody* body : {&w.bottom, &w.top}) {
-    body->x += body->vx * dt;
-    body->y += body->vy * dt;
-  }
+  open_walls(s, dt);
   w.top.vy += w.top_acceleration(s.box) * h;
   for_chunks(n, threads, [&](std::size_t lo, std::size_t hi) {  // grains lo..hi of the bulk
     const std::size_t m = hi - lo, g = b + lo;
@@ -149,11 +165,7 @@ void dry_open_step(Scene& s, double dt, int threads) {
     open_rotation(m, h, p.omega.data() + g, half.omega.data() + lo, f.torque.data() + g,
                   p.inv_inertia.data() + g);
   });
-  // The wall grains' forces, outside the bulk range.
-  for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
-    std::fill(a->begin(), a->begin() + b, 0.0);
-    std::fill(a->begin() + p.bulk_end, a->end(), 0.0);
-  }
+  clear_wall_grain_forces(p, f);
 }
 
 void dry_kick_from(Particles& p, const Forces& f, double h, const HalfStep& half, int threads) {
@@ -202,22 +214,13 @@ void wet_open_step(Scene& s, FluidCoupling& fluid, double dt) {
   HalfStep& half = s.half_step;
   Walls& w = s.walls;
   const std::size_t b = p.bulk_begin, n = p.bulk_end - p.bulk_begin;
-  w.top.vy += w.top_acceleration(s.box) * h;
-  half.top_vy = w.top.vy;
-  w.impose_shear_velocity();
-  for (WallBody* body : {&w.bottom, &w.top}) {
-    body->x += body->vx * dt;
-    body->y += body->vy * dt;
-  }
-  fluid.open_step(s, half);  // syncs the profile to the moved walls (and half.top_vy)
-  w.top.vy += w.top_acceleration(s.box) * h;
+  open_walls(s, dt);
+  fluid.open_step(s, half);  // syncs the profile to the moved walls: before the top wall's
+  w.top.vy += w.top_acceleration(s.box) * h;  // predictor kick (the dilation reads its v_y)
   half.omega.resize(n);
   open_rotation(n, h, p.omega.data() + b, half.omega.data(), f.torque.data() + b,
                 p.inv_inertia.data() + b);
-  for (std::vector<double>* a : {&f.fx, &f.fy, &f.torque}) {
-    std::fill(a->begin(), a->begin() + b, 0.0);
-    std::fill(a->begin() + p.bulk_end, a->end(), 0.0);
-  }
+  clear_wall_grain_forces(p, f);
 }
 
 /// Step 7 of the wet step: the translation from the saved half step in
