@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 namespace densus::analysis {
 namespace {
@@ -107,6 +108,18 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
     fr.offset_phi /= m;
     fr.offset_mu /= m;
     rep.families.push_back(fr);
+  }
+
+  for (const OneLaw law : {OneLaw::phi, OneLaw::mu}) {
+    const bool phi = law == OneLaw::phi;
+    try {
+      const NllsResult one = fit_one_law(points, law, fit_K.constants, options);
+      (phi ? rep.alpha_phi : rep.alpha_mu) = one.value("alpha");
+      (phi ? rep.alpha_phi_err : rep.alpha_mu_err) = one.stderr_of("alpha");
+      (phi ? rep.chi2_red_phi : rep.chi2_red_mu) = one.chi2_red;
+    } catch (const std::exception& e) {
+      rep.single_law_notes += std::string(rep.single_law_notes.empty() ? "" : "; ") + e.what();
+    }
   }
 
   const bool spread_ok = rep.spread_dof > 0 && rep.spread_chi2_red <= criterion.max_spread_chi2_red;

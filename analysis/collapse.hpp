@@ -18,6 +18,11 @@
 //     of the verdict: the offset says how far a family sits from the others, which a spread in
 //     units of the errors does not).
 //
+//  4. Eq. 6 and Eq. 7 fitted alone (global_fit.hpp, fit_one_law), each with its own alpha: the
+//     paper shares one alpha between phi and mu, and a joint fit whose two laws want
+//     different alphas fails the spread and chi2 tests without saying why (reported, not part
+//     of the verdict).
+//
 // Pass criterion (all three must hold; thresholds in CollapseCriterion):
 //  (a) spread_chi2_red <= max_spread_chi2_red (default 2): families agree at equal K;
 //  (b) chi2_red(K) <= max_chi2_red (default 3): the master curves describe the data;
@@ -26,6 +31,7 @@
 // For a correct model and correct errors chi2_red ~ 1 +- sqrt(2/dof); the defaults leave
 // room for errors from block averages being somewhat underestimated.
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -51,12 +57,18 @@ struct FamilyResiduals {
 };
 
 struct CollapseReport {
+  static constexpr double nan() { return std::numeric_limits<double>::quiet_NaN(); }
   double chi2_red_K = 0.0, chi2_red_J = 0.0, chi2_red_I = 0.0;
   std::size_t dof_K = 0, dof_J = 0, dof_I = 0;
   double spread_chi2 = 0.0;
   std::size_t spread_dof = 0;    ///< 0 if no K bin holds two families (then (a) fails)
   double spread_chi2_red = 0.0;  ///< spread_chi2 / spread_dof
   std::vector<FamilyResiduals> families;
+  /// Measure 4: alpha, its standard error and chi2_red of Eq. 6 (phi) and of Eq. 7 (mu) fitted
+  /// alone; NaN when that fit fails (single_law_notes says why).
+  double alpha_phi = nan(), alpha_phi_err = nan(), chi2_red_phi = nan();
+  double alpha_mu = nan(), alpha_mu_err = nan(), chi2_red_mu = nan();
+  std::string single_law_notes;
   CollapseCriterion criterion;
   bool pass = false;
   std::string verdict;  ///< one line: which parts of the criterion hold or fail

@@ -114,6 +114,50 @@ MasterCurveFit fit_master_curves(const FlowPoints& pts, Scaling scaling,
   return result;
 }
 
+NllsResult fit_one_law(const FlowPoints& pts, OneLaw law, const RheologyConstants& from,
+                       const NllsOptions& options) {
+  const bool phi = law == OneLaw::phi;
+  const std::string what = std::string("fit of Eq. ") + (phi ? "6 (phi)" : "7 (mu)") +
+                           " alone against K";
+  check_flow_points(pts, what);
+  const std::size_t n = pts.size();
+  const std::size_t n_params = phi ? 3 : 4;
+  if (n <= n_params)
+    throw FitError(what + ": too few points: " + std::to_string(n) + " for " +
+                   std::to_string(n_params) + " parameters");
+  NllsProblem pb;
+  pb.what = what;
+  if (phi) {
+    pb.names = {"alpha", "phi_c", "b"};
+    pb.start = {from.alpha, from.phi_c, from.b};
+  } else {
+    pb.names = {"alpha", "mu_c", "mu_F", "sqrt_K0"};
+    pb.start = {from.alpha, from.mu_c, from.mu_F, from.sqrt_K0};
+  }
+  pb.y = phi ? pts.phi : pts.mu;
+  pb.sigma = phi ? pts.phi_err : pts.mu_err;
+  pb.model = [&pts, phi, from, n](std::span<const double> p, std::span<double> out) {
+    RheologyConstants c = from;
+    c.alpha = p[0];
+    if (phi) {
+      c.phi_c = p[1];
+      c.b = p[2];
+    } else {
+      c.mu_c = p[1];
+      c.mu_F = p[2];
+      c.sqrt_K0 = p[3];
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const double K = K_number(c.alpha, pts.I[k], pts.J[k]);
+      out[k] = !(K > 0.0) ? std::numeric_limits<double>::quiet_NaN()
+                          : phi ? phi_of_K(c, K) : mu_of_K(c, K);
+    }
+  };
+  NllsResult fit = solve_nlls(pb, options);
+  if (!options.chi2_only) expect_converged(fit);
+  return fit;
+}
+
 namespace {
 std::string significant(double x, int digits) {
   char text[32];

@@ -42,6 +42,15 @@ struct MasterCurveFit {
 MasterCurveFit fit_master_curves(const FlowPoints& points, Scaling scaling = Scaling::K,
                                  const NllsOptions& options = {});
 
+/// One of the two laws fitted alone against K = J + alpha I^2, with its own alpha: Eq. 6
+/// (alpha, phi_c, b; the mu column unused) or Eq. 7 (alpha, mu_c, mu_F, sqrt_K0). The paper
+/// shares one alpha between them; whether the data's phi and mu want the same one is a test
+/// of that (collapse.hpp). Started from `from` (a joint fit of the same points). Throws as
+/// fit_master_curves.
+enum class OneLaw { phi, mu };
+NllsResult fit_one_law(const FlowPoints& points, OneLaw law, const RheologyConstants& from,
+                       const NllsOptions& options = {});
+
 /// The control number of every point under the fit's scaling.
 std::vector<double> control_numbers(const MasterCurveFit& fit, const FlowPoints& points);
 

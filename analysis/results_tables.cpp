@@ -130,11 +130,18 @@ void write_collapse(const std::string& path, const std::vector<std::string>& com
       {"max_spread_chi2_red", r.criterion.max_spread_chi2_red},
       {"max_chi2_red", r.criterion.max_chi2_red},
       {"max_ratio_to_alternatives", r.criterion.max_ratio_to_alternatives},
-      {"bin_width_decades", r.criterion.bin_width_decades}};
+      {"bin_width_decades", r.criterion.bin_width_decades},
+      {"alpha_phi_only", r.alpha_phi},
+      {"alpha_phi_only_err", r.alpha_phi_err},
+      {"chi2_red_phi_only", r.chi2_red_phi},
+      {"alpha_mu_only", r.alpha_mu},
+      {"alpha_mu_only_err", r.alpha_mu_err},
+      {"chi2_red_mu_only", r.chi2_red_mu}};
   std::vector<std::vector<std::string>> rows;
   for (const auto& [name, value] : values) rows.push_back({name, format_number(value)});
   std::vector<std::string> all_comments = comments;
   all_comments.push_back(r.verdict);
+  if (!r.single_law_notes.empty()) all_comments.push_back("single laws: " + r.single_law_notes);
   write_table(path, all_comments, {"name", "value"}, rows);
 }
 

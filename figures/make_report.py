@@ -290,6 +290,12 @@ def main(argv):
          g(coll["chi2_red_K"] / min(coll["chi2_red_J_only"], coll["chi2_red_I_only"])),
          f"≤ {g(coll.get('max_ratio_to_alternatives'))}"],
         ["I/J families", g(coll.get("n_families")), ""],
+        ["α of Eq. 6 (φ) alone ± stderr, χ²_red",
+         f"{g(coll.get('alpha_phi_only'))} ± {g(coll.get('alpha_phi_only_err'))}, "
+         f"{g(coll.get('chi2_red_phi_only'))}", "(not a criterion)"],
+        ["α of Eq. 7 (μ) alone ± stderr, χ²_red",
+         f"{g(coll.get('alpha_mu_only'))} ± {g(coll.get('alpha_mu_only_err'))}, "
+         f"{g(coll.get('chi2_red_mu_only'))}", "(not a criterion)"],
     ])
     if fam_rows:
         d.table(["I/J", "points", "rms residual φ", "rms residual μ", "mean residual φ",

@@ -220,6 +220,27 @@ TEST(Collapse, PassesForCollapsingData) {
   EXPECT_LT(r.chi2_red_K, 0.1 * r.chi2_red_I);
   EXPECT_GT(r.spread_dof, 10u);
   EXPECT_EQ(r.families.size(), families_I_over_J.size());
+  // Each law alone finds the alpha they share.
+  EXPECT_LT(std::abs(r.alpha_phi - truth.alpha), 3.0 * r.alpha_phi_err) << r.alpha_phi;
+  EXPECT_LT(std::abs(r.alpha_mu - truth.alpha), 3.0 * r.alpha_mu_err) << r.alpha_mu;
+  EXPECT_TRUE(r.single_law_notes.empty()) << r.single_law_notes;
+}
+
+TEST(Collapse, EachLawAloneFindsItsOwnAlpha) {
+  // phi collapses with alpha = 0.8, mu with alpha = 1.6: one shared alpha cannot do both.
+  const Law two_alphas = [](std::size_t, double I, double J) {
+    da::RheologyConstants c = truth;
+    const double phi = da::phi_of_K(c, da::K_number(c.alpha, I, J));
+    c.alpha = 2.0 * truth.alpha;
+    return std::pair{phi, da::mu_of_K(c, da::K_number(c.alpha, I, J))};
+  };
+  const da::FlowPoints p = make_points(two_alphas, 5);
+  const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
+  EXPECT_LT(std::abs(r.alpha_phi - truth.alpha), 3.0 * r.alpha_phi_err) << r.alpha_phi;
+  EXPECT_LT(std::abs(r.alpha_mu - 2.0 * truth.alpha), 3.0 * r.alpha_mu_err) << r.alpha_mu;
+  EXPECT_LT(r.chi2_red_phi, 1.5);
+  EXPECT_LT(r.chi2_red_mu, 1.5);
+  EXPECT_FALSE(r.pass) << r.verdict;
 }
 
 TEST(Collapse, FailsForDataWithoutCollapse) {
