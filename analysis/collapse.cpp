@@ -110,17 +110,19 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
     rep.families.push_back(fr);
   }
 
-  for (const OneLaw law : {OneLaw::phi, OneLaw::mu}) {
-    const bool phi = law == OneLaw::phi;
+  // Measure 4: a law that cannot be fitted alone leaves NaN and a note.
+  const auto one_law = [&](OneLaw law, double& alpha, double& err, double& chi2_red) {
     try {
       const NllsResult one = fit_one_law(points, law, fit_K.constants, options);
-      (phi ? rep.alpha_phi : rep.alpha_mu) = one.value("alpha");
-      (phi ? rep.alpha_phi_err : rep.alpha_mu_err) = one.stderr_of("alpha");
-      (phi ? rep.chi2_red_phi : rep.chi2_red_mu) = one.chi2_red;
+      alpha = one.value("alpha");
+      err = one.stderr_of("alpha");
+      chi2_red = one.chi2_red;
     } catch (const std::exception& e) {
       rep.single_law_notes += std::string(rep.single_law_notes.empty() ? "" : "; ") + e.what();
     }
-  }
+  };
+  one_law(OneLaw::phi, rep.alpha_phi, rep.alpha_phi_err, rep.chi2_red_phi);
+  one_law(OneLaw::mu, rep.alpha_mu, rep.alpha_mu_err, rep.chi2_red_mu);
 
   const bool spread_ok = rep.spread_dof > 0 && rep.spread_chi2_red <= criterion.max_spread_chi2_red;
   const bool fit_ok = rep.chi2_red_K <= criterion.max_chi2_red;

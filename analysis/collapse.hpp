@@ -17,7 +17,6 @@
 //     data - model in the units of phi and mu (reported, for figures and diagnosis; not part
 //     of the verdict: the offset says how far a family sits from the others, which a spread in
 //     units of the errors does not).
-//
 //  4. Eq. 6 and Eq. 7 fitted alone (global_fit.hpp, fit_one_law), each with its own alpha: the
 //     paper shares one alpha between phi and mu, and a joint fit whose two laws want
 //     different alphas fails the spread and chi2 tests without saying why (reported, not part
