@@ -123,6 +123,22 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
   };
   one_law(OneLaw::phi, rep.alpha_phi, rep.alpha_phi_err, rep.chi2_red_phi);
   one_law(OneLaw::mu, rep.alpha_mu, rep.alpha_mu_err, rep.chi2_red_mu);
+  try {  // measure 5
+    const NllsResult two = fit_two_alphas(points, fit_K.constants, options);
+    rep.alpha_P = two.value("alpha_P");
+    rep.alpha_P_err = two.stderr_of("alpha_P");
+    rep.alpha_tau = two.value("alpha_tau");
+    rep.alpha_tau_err = two.stderr_of("alpha_tau");
+    rep.alpha_ratio = rep.alpha_tau / rep.alpha_P;
+    // Error of the ratio to first order: relative variances minus twice the covariance term.
+    const double rP = rep.alpha_P_err / rep.alpha_P, rt = rep.alpha_tau_err / rep.alpha_tau;
+    const double rho = two.correlation(two.index("alpha_P"), two.index("alpha_tau"));
+    rep.alpha_ratio_err =
+        std::abs(rep.alpha_ratio) * std::sqrt(std::max(0.0, rP * rP + rt * rt - 2 * rho * rP * rt));
+    rep.chi2_red_two_alphas = two.chi2_red;
+  } catch (const std::exception& e) {
+    rep.single_law_notes += std::string(rep.single_law_notes.empty() ? "" : "; ") + e.what();
+  }
 
   const bool spread_ok = rep.spread_dof > 0 && rep.spread_chi2_red <= criterion.max_spread_chi2_red;
   const bool fit_ok = rep.chi2_red_K <= criterion.max_chi2_red;

@@ -21,6 +21,9 @@
 //     paper shares one alpha between phi and mu, and a joint fit whose two laws want
 //     different alphas fails the spread and chi2 tests without saying why (reported, not part
 //     of the verdict).
+//  5. Eqs. 6-7 with one alpha in P^p and another in tau^p (global_fit.hpp, fit_two_alphas):
+//     alpha_tau / alpha_P = 1 is the paper's single alpha; the ratio says how far the data's
+//     mu sits from a function of phi alone (reported, not part of the verdict).
 //
 // Pass criterion (all three must hold; thresholds in CollapseCriterion):
 //  (a) spread_chi2_red <= max_spread_chi2_red (default 2): families agree at equal K;
@@ -67,6 +70,10 @@ struct CollapseReport {
   /// alone; NaN when that fit fails (single_law_notes says why).
   double alpha_phi = nan(), alpha_phi_err = nan(), chi2_red_phi = nan();
   double alpha_mu = nan(), alpha_mu_err = nan(), chi2_red_mu = nan();
+  /// Measure 5: alpha_P, alpha_tau with their errors, the ratio alpha_tau/alpha_P with its
+  /// error (their correlation included) and chi2_red; NaN when the fit fails (same notes).
+  double alpha_P = nan(), alpha_P_err = nan(), alpha_tau = nan(), alpha_tau_err = nan();
+  double alpha_ratio = nan(), alpha_ratio_err = nan(), chi2_red_two_alphas = nan();
   std::string single_law_notes;
   CollapseCriterion criterion;
   bool pass = false;

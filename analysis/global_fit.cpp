@@ -158,6 +158,36 @@ NllsResult fit_one_law(const FlowPoints& pts, OneLaw law, const RheologyConstant
   return fit;
 }
 
+NllsResult fit_two_alphas(const FlowPoints& pts, const RheologyConstants& from,
+                          const NllsOptions& options) {
+  const std::string what = "fit of Eqs. 6-7 with alpha_P and alpha_tau";
+  check_flow_points(pts, what);
+  const std::size_t n = pts.size();
+  if (2 * n <= 7)
+    throw FitError(what + ": too few points: " + std::to_string(n) + " for 7 parameters");
+  NllsProblem pb;
+  pb.what = what;
+  pb.names = {"alpha_P", "alpha_tau", "phi_c", "b", "mu_c", "mu_F", "sqrt_K0"};
+  pb.start = {from.alpha, from.alpha, from.phi_c, from.b, from.mu_c, from.mu_F, from.sqrt_K0};
+  pb.y = pts.phi;
+  pb.y.insert(pb.y.end(), pts.mu.begin(), pts.mu.end());
+  pb.sigma = pts.phi_err;
+  pb.sigma.insert(pb.sigma.end(), pts.mu_err.begin(), pts.mu_err.end());
+  pb.model = [&pts, n](std::span<const double> p, std::span<double> out) {
+    const RheologyConstants c{p[0], p[2], p[3], p[4], p[5], p[6]};
+    for (std::size_t k = 0; k < n; ++k) {
+      const double K_P = K_number(p[0], pts.I[k], pts.J[k]);
+      const double K_tau = K_number(p[1], pts.I[k], pts.J[k]);
+      const bool ok = K_P > 0.0 && K_tau > 0.0;
+      out[k] = ok ? phi_of_K(c, K_P) : std::numeric_limits<double>::quiet_NaN();
+      out[n + k] = ok ? mu_of_K(c, K_P) * K_tau / K_P : std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  NllsResult fit = solve_nlls(pb, options);
+  if (!options.chi2_only) expect_converged(fit);
+  return fit;
+}
+
 namespace {
 std::string significant(double x, int digits) {
   char text[32];

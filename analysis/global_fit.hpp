@@ -51,6 +51,14 @@ enum class OneLaw { phi, mu };
 NllsResult fit_one_law(const FlowPoints& points, OneLaw law, const RheologyConstants& from,
                        const NllsOptions& options = {});
 
+/// Eqs. 6-7 with one alpha in P^p and another in tau^p (the paper's Eqs. 4-5 share one):
+/// K_P = J + alpha_P I^2 sets phi = phi(K_P) and the mu(K_P) of Eq. 7, and
+/// mu = mu(K_P) (J + alpha_tau I^2)/(J + alpha_P I^2), so that mu is not a function of phi
+/// alone unless alpha_tau = alpha_P. Parameters alpha_P, alpha_tau, phi_c, b, mu_c, mu_F,
+/// sqrt_K0, started from `from` (a joint fit). Throws as fit_master_curves.
+NllsResult fit_two_alphas(const FlowPoints& points, const RheologyConstants& from,
+                          const NllsOptions& options = {});
+
 /// The control number of every point under the fit's scaling.
 std::vector<double> control_numbers(const MasterCurveFit& fit, const FlowPoints& points);
 

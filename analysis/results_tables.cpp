@@ -136,7 +136,14 @@ void write_collapse(const std::string& path, const std::vector<std::string>& com
       {"chi2_red_phi_only", r.chi2_red_phi},
       {"alpha_mu_only", r.alpha_mu},
       {"alpha_mu_only_err", r.alpha_mu_err},
-      {"chi2_red_mu_only", r.chi2_red_mu}};
+      {"chi2_red_mu_only", r.chi2_red_mu},
+      {"alpha_P", r.alpha_P},
+      {"alpha_P_err", r.alpha_P_err},
+      {"alpha_tau", r.alpha_tau},
+      {"alpha_tau_err", r.alpha_tau_err},
+      {"alpha_tau_over_P", r.alpha_ratio},
+      {"alpha_tau_over_P_err", r.alpha_ratio_err},
+      {"chi2_red_two_alphas", r.chi2_red_two_alphas}};
   std::vector<std::vector<std::string>> rows;
   for (const auto& [name, value] : values) rows.push_back({name, format_number(value)});
   std::vector<std::string> all_comments = comments;

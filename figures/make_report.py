@@ -296,6 +296,9 @@ def main(argv):
         ["α of Eq. 7 (μ) alone ± stderr, χ²_red",
          f"{g(coll.get('alpha_mu_only'))} ± {g(coll.get('alpha_mu_only_err'))}, "
          f"{g(coll.get('chi2_red_mu_only'))}", "(not a criterion)"],
+        ["α_τ/α_P of Eqs. 6-7 with two α (1: the paper's one) ± stderr, χ²_red",
+         f"{g(coll.get('alpha_tau_over_P'))} ± {g(coll.get('alpha_tau_over_P_err'))}, "
+         f"{g(coll.get('chi2_red_two_alphas'))}", "(not a criterion)"],
     ])
     if fam_rows:
         d.table(["I/J", "points", "rms residual φ", "rms residual μ", "mean residual φ",

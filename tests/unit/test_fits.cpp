@@ -224,6 +224,25 @@ TEST(Collapse, PassesForCollapsingData) {
   EXPECT_LT(std::abs(r.alpha_phi - truth.alpha), 3.0 * r.alpha_phi_err) << r.alpha_phi;
   EXPECT_LT(std::abs(r.alpha_mu - truth.alpha), 3.0 * r.alpha_mu_err) << r.alpha_mu;
   EXPECT_TRUE(r.single_law_notes.empty()) << r.single_law_notes;
+  // One alpha in tau and in P.
+  EXPECT_LT(std::abs(r.alpha_ratio - 1.0), 3.0 * r.alpha_ratio_err) << r.alpha_ratio;
+}
+
+TEST(Collapse, TwoAlphasRecoverTheirRatio) {
+  // tau^p with alpha_tau = 1.3 alpha_P: mu(K_P) times (J + alpha_tau I^2)/(J + alpha_P I^2).
+  const double ratio = 1.3;
+  const Law law = [ratio](std::size_t, double I, double J) {
+    const double K_P = da::K_number(truth.alpha, I, J);
+    const double K_tau = da::K_number(ratio * truth.alpha, I, J);
+    return std::pair{da::phi_of_K(truth, K_P), da::mu_of_K(truth, K_P) * K_tau / K_P};
+  };
+  const da::FlowPoints p = make_points(law, 6);
+  const da::CollapseReport r = da::test_collapse(p, da::fit_master_curves(p));
+  EXPECT_LT(std::abs(r.alpha_ratio - ratio), 3.0 * r.alpha_ratio_err)
+      << r.alpha_ratio << " +- " << r.alpha_ratio_err;
+  EXPECT_LT(r.alpha_ratio_err, 0.1);
+  EXPECT_LT(std::abs(r.alpha_P - truth.alpha), 3.0 * r.alpha_P_err) << r.alpha_P;
+  EXPECT_LT(r.chi2_red_two_alphas, 1.5);
 }
 
 TEST(Collapse, EachLawAloneFindsItsOwnAlpha) {
