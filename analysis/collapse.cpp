@@ -110,7 +110,10 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
     rep.families.push_back(fr);
   }
 
-  // Measure 4: a law that cannot be fitted alone leaves NaN and a note.
+  // Measures 4 and 5: a fit that fails leaves NaN and a note.
+  const auto note = [&rep](const std::exception& e) {
+    rep.diagnostic_notes += std::string(rep.diagnostic_notes.empty() ? "" : "; ") + e.what();
+  };
   const auto one_law = [&](OneLaw law, double& alpha, double& err, double& chi2_red) {
     try {
       const NllsResult one = fit_one_law(points, law, fit_K.constants, options);
@@ -118,7 +121,7 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
       err = one.stderr_of("alpha");
       chi2_red = one.chi2_red;
     } catch (const std::exception& e) {
-      rep.single_law_notes += std::string(rep.single_law_notes.empty() ? "" : "; ") + e.what();
+      note(e);
     }
   };
   one_law(OneLaw::phi, rep.alpha_phi, rep.alpha_phi_err, rep.chi2_red_phi);
@@ -137,7 +140,7 @@ CollapseReport test_collapse(const FlowPoints& points, const MasterCurveFit& fit
         std::abs(rep.alpha_ratio) * std::sqrt(std::max(0.0, rP * rP + rt * rt - 2 * rho * rP * rt));
     rep.chi2_red_two_alphas = two.chi2_red;
   } catch (const std::exception& e) {
-    rep.single_law_notes += std::string(rep.single_law_notes.empty() ? "" : "; ") + e.what();
+    note(e);
   }
 
   const bool spread_ok = rep.spread_dof > 0 && rep.spread_chi2_red <= criterion.max_spread_chi2_red;

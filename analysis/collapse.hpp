@@ -67,14 +67,14 @@ struct CollapseReport {
   double spread_chi2_red = 0.0;  ///< spread_chi2 / spread_dof
   std::vector<FamilyResiduals> families;
   /// Measure 4: alpha, its standard error and chi2_red of Eq. 6 (phi) and of Eq. 7 (mu) fitted
-  /// alone; NaN when that fit fails (single_law_notes says why).
+  /// alone; NaN when that fit fails (diagnostic_notes says why).
   double alpha_phi = nan(), alpha_phi_err = nan(), chi2_red_phi = nan();
   double alpha_mu = nan(), alpha_mu_err = nan(), chi2_red_mu = nan();
   /// Measure 5: alpha_P, alpha_tau with their errors, the ratio alpha_tau/alpha_P with its
-  /// error (their correlation included) and chi2_red; NaN when the fit fails (same notes).
+  /// error (their correlation included) and chi2_red; NaN when the fit fails.
   double alpha_P = nan(), alpha_P_err = nan(), alpha_tau = nan(), alpha_tau_err = nan();
   double alpha_ratio = nan(), alpha_ratio_err = nan(), chi2_red_two_alphas = nan();
-  std::string single_law_notes;
+  std::string diagnostic_notes;  ///< why a fit of measures 4 or 5 failed, if one did
   CollapseCriterion criterion;
   bool pass = false;
   std::string verdict;  ///< one line: which parts of the criterion hold or fail

@@ -148,7 +148,8 @@ void write_collapse(const std::string& path, const std::vector<std::string>& com
   for (const auto& [name, value] : values) rows.push_back({name, format_number(value)});
   std::vector<std::string> all_comments = comments;
   all_comments.push_back(r.verdict);
-  if (!r.single_law_notes.empty()) all_comments.push_back("single laws: " + r.single_law_notes);
+  if (!r.diagnostic_notes.empty())
+    all_comments.push_back("diagnostic fits: " + r.diagnostic_notes);
   write_table(path, all_comments, {"name", "value"}, rows);
 }
 

@@ -223,7 +223,7 @@ TEST(Collapse, PassesForCollapsingData) {
   // Each law alone finds the alpha they share.
   EXPECT_LT(std::abs(r.alpha_phi - truth.alpha), 3.0 * r.alpha_phi_err) << r.alpha_phi;
   EXPECT_LT(std::abs(r.alpha_mu - truth.alpha), 3.0 * r.alpha_mu_err) << r.alpha_mu;
-  EXPECT_TRUE(r.single_law_notes.empty()) << r.single_law_notes;
+  EXPECT_TRUE(r.diagnostic_notes.empty()) << r.diagnostic_notes;
   // One alpha in tau and in P.
   EXPECT_LT(std::abs(r.alpha_ratio - 1.0), 3.0 * r.alpha_ratio_err) << r.alpha_ratio;
 }
