@@ -37,6 +37,14 @@ double control_number(Scaling s, double alpha, double I, double J) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+/// The data of a joint fit: [phi of every point, mu of every point], with their errors.
+void set_phi_and_mu_data(NllsProblem& pb, const FlowPoints& pts) {
+  pb.y = pts.phi;
+  pb.y.insert(pb.y.end(), pts.mu.begin(), pts.mu.end());
+  pb.sigma = pts.phi_err;
+  pb.sigma.insert(pb.sigma.end(), pts.mu_err.begin(), pts.mu_err.end());
+}
+
 }  // namespace
 
 const char* scaling_name(Scaling s) {
@@ -91,10 +99,7 @@ MasterCurveFit fit_master_curves(const FlowPoints& pts, Scaling scaling,
     pb.names.insert(pb.names.begin(), "alpha");
     pb.start.insert(pb.start.begin(), alpha0);
   }
-  pb.y = pts.phi;
-  pb.y.insert(pb.y.end(), pts.mu.begin(), pts.mu.end());
-  pb.sigma = pts.phi_err;
-  pb.sigma.insert(pb.sigma.end(), pts.mu_err.begin(), pts.mu_err.end());
+  set_phi_and_mu_data(pb, pts);
   pb.model = [&pts, scaling, n](std::span<const double> p, std::span<double> out) {
     const RheologyConstants c = unpack(scaling, p);
     for (std::size_t k = 0; k < n; ++k) {
@@ -169,10 +174,7 @@ NllsResult fit_two_alphas(const FlowPoints& pts, const RheologyConstants& from,
   pb.what = what;
   pb.names = {"alpha_P", "alpha_tau", "phi_c", "b", "mu_c", "mu_F", "sqrt_K0"};
   pb.start = {from.alpha, from.alpha, from.phi_c, from.b, from.mu_c, from.mu_F, from.sqrt_K0};
-  pb.y = pts.phi;
-  pb.y.insert(pb.y.end(), pts.mu.begin(), pts.mu.end());
-  pb.sigma = pts.phi_err;
-  pb.sigma.insert(pb.sigma.end(), pts.mu_err.begin(), pts.mu_err.end());
+  set_phi_and_mu_data(pb, pts);
   pb.model = [&pts, n](std::span<const double> p, std::span<double> out) {
     const RheologyConstants c{p[0], p[2], p[3], p[4], p[5], p[6]};
     for (std::size_t k = 0; k < n; ++k) {
