@@ -22,7 +22,7 @@ bench: build
 
 # Every campaign in tier $(TIER) (default paper), then the tables, the fits and the figures.
 figures: build
-	@bash scripts/reproduce.sh $(TIER) $(JOBS)
+	@bash scripts/reproduce.sh $(TIER) $(JOBS) $(if $(filter 0,$(RUN)),--analyse-only)
 
 # One campaign file: make campaign FILE=campaigns/fig2_fig3.toml TIER=quick
 campaign: build

@@ -1,12 +1,20 @@
 #!/usr/bin/env bash
 # make figures: every campaign in one tier, then the tables, the fits and the figures.
-#   scripts/reproduce.sh TIER JOBS      (TIER: quick or paper; DENSUS_BIN: the executables;
-#                                        DENSUS_RESULTS: the results root, default results/)
+#   scripts/reproduce.sh TIER JOBS [--analyse-only]
+#     TIER: quick or paper; DENSUS_BIN: the executables; DENSUS_RESULTS: the results root,
+#     default results/. --analyse-only (make figures RUN=0): start no run, and make the tables,
+#     fits and figures from the runs finished so far (a tier interrupted and not yet resumed);
+#     the report then says how many points are missing.
 # Results: results/<tier>/<campaign>/<tier>/ (runs), results/<tier>/tables/ (TSV tables and
 # fits), results/<tier>/figures/ (PDF, PNG, report.md). Every step stops on the first error.
 set -euo pipefail
 tier=${1:-paper}
 jobs=${2:-$(nproc)}
+analyse_only=${3:-}
+case "$analyse_only" in
+  ""|--analyse-only) ;;
+  *) echo "reproduce: unknown option '$analyse_only' (--analyse-only)" >&2; exit 2 ;;
+esac
 top=$(cd "$(dirname "$0")/.." && pwd)
 bin=${DENSUS_BIN:-$top/build/bin}  # the executables (another build: DENSUS_BIN=.../bin)
 out=${DENSUS_RESULTS:-$top/results}/$tier
@@ -14,14 +22,16 @@ tables=$out/tables
 start=$(date +%s)
 mkdir -p "$tables"
 
-# A failed point is reported by the runner and left out of the tables; the others go on, and
-# this script exits non-zero at the end.
+# The three campaigns in one runner, so that their points share the jobs (cheapest first, and
+# no job idles at the end of one file while the next waits). A failed point is reported by the
+# runner and left out of the tables; the others go on, and this script exits non-zero at the
+# end.
 failed=""
-for campaign in fig2_fig3 fig2_inset fig1; do
-  echo "== campaign $campaign ($tier)"
-  "$bin/densus_campaign" "$top/campaigns/$campaign.toml" --tier "$tier" --jobs "$jobs" \
-    --results "$out" || failed="$failed $campaign"
-done
+if [ -z "$analyse_only" ]; then
+  echo "== campaigns fig2_fig3 fig2_inset fig1 ($tier)"
+  "$bin/densus_campaign" "$top/campaigns/fig2_fig3.toml" "$top/campaigns/fig2_inset.toml" \
+    "$top/campaigns/fig1.toml" --tier "$tier" --jobs "$jobs" --results "$out" || failed=yes
+fi
 
 # One row per finished run (each replicate seed its own); for a phi-target search, its last
 # iterate (the manifest's order).
@@ -29,18 +39,49 @@ results_of() {  # campaign -> result paths, one per point
   local manifest=$out/$1/$tier/manifest.tsv
   [ -s "$manifest" ] || { echo "reproduce: no manifest $manifest" >&2; exit 1; }
   awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
-              $col["status"] ~ /^(done|skipped|complete|reused)/ { last[$col["point"] "\t" $col["seed"]] = $col["path"] }
+              $col["status"] ~ /^(done|skipped|complete|reused)/ {
+                last[$col["point"] "\t" $col["seed"]] = $col["path"] }
               END { for (p in last) print last[p] }' "$manifest" | sort
 }
 
+# Points (a point and seed; a search counts once) finished, against all the manifests list.
+finished=0 total=0
+for campaign in fig2_fig3 fig2_inset fig1; do
+  manifest=$out/$campaign/$tier/manifest.tsv
+  [ -s "$manifest" ] || continue
+  read -r f t < <(awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+    { k = $col["point"] "\t" $col["seed"]; all[k] = 1 }
+    $col["status"] ~ /^(done|skipped|complete|reused)/ { done[k] = 1 }
+    END { print length(done), length(all) }' "$manifest")
+  finished=$((finished + f)) total=$((total + t))
+done
+[ "$finished" -lt "$total" ] &&
+  echo "reproduce: $finished of $total points finished; the tables hold those only"
+
 echo "== tables"
+for campaign in fig2_fig3 fig2_inset; do
+  [ -n "$(results_of $campaign)" ] || {
+    echo "reproduce: no $campaign point of the $tier tier is finished: nothing to fit" >&2
+    exit 1
+  }
+done
 "$bin/densus_export" --param=inertial_number $(results_of fig2_fig3) > "$tables/points.tsv"
 "$bin/densus_export" $(results_of fig2_inset) > "$tables/points_mu0.tsv"
-"$bin/densus_export" $(results_of fig1) > "$tables/points_fig1.tsv"
+# Fig. 1 (and its dissipation fit) is left out of a partial tier that has none of its points.
+fig1=yes
+rm -f "$tables"/{points_fig1,dissipation,curves_dissipation,config,profile}.tsv \
+  "$out"/figures/fig1.{pdf,png}
+if [ -n "$analyse_only" ] && [ -z "$(results_of fig1)" ]; then
+  fig1=""
+  echo "reproduce: no Fig. 1 point finished yet: Fig. 1 left out"
+else
+  "$bin/densus_export" $(results_of fig1) > "$tables/points_fig1.tsv"
+fi
 
 echo "== fits"
-"$bin/densus_fit" --points "$tables/points.tsv" --dissipation "$tables/points_fig1.tsv" \
-  --fraction frac_drag --fraction frac_lubrication --fraction frac_fluid --out "$tables"
+"$bin/densus_fit" --points "$tables/points.tsv" --out "$tables" \
+  ${fig1:+--dissipation "$tables/points_fig1.tsv" --fraction frac_drag} \
+  ${fig1:+--fraction frac_lubrication --fraction frac_fluid}
 # The same fit where Eqs. 6-7 are meant to hold, K <= 0.02 (densus_fit --max-K; the report
 # shows it beside the fit of every point). Too few points in range is not an error here.
 small_K=0.02
@@ -50,22 +91,26 @@ rm -rf "$tables/small_K"
   echo "reproduce: no fit at K <= $small_K (see $tables/small_K.log); the report leaves it out"
 
 # The Fig. 1 schematic: the configuration and profile of the first Fig. 1 point.
-first=$(results_of fig1 | head -n 1)
-"$bin/densus_snapshot" "${first%.h5}.state.h5" "$first" "$tables"
+if [ -n "$fig1" ]; then
+  first=$(results_of fig1 | head -n 1)
+  "$bin/densus_snapshot" "${first%.h5}.state.h5" "$first" "$tables"
+fi
 
 cat > "$tables/meta.tsv" <<META
 tier	$tier
 wall_seconds	$(( $(date +%s) - start ))
 commit	$(git -C "$top" describe --always --dirty)
 date	$(date -u +%Y-%m-%dT%H:%M:%SZ)
+points_finished	$finished
+points_total	$total
 META
 
 echo "== figures"
-figures="fig1 fig2 fig3a fig3b fig3c"
+figures="${fig1:+fig1 }fig2 fig3a fig3b fig3c"
 [ -s "$tables/speed_error.tsv" ] && figures="$figures speed_error"
 sh "$top/figures/make_figures.sh" "$tables" "$out/figures" $figures
 echo "reproduce: $tier tier done in $(( $(date +%s) - start )) s; report: $out/figures/report.md"
 if [ -n "$failed" ]; then
-  echo "reproduce: some points failed in:$failed (see their manifests and logs)" >&2
+  echo "reproduce: some points failed (see the manifests and logs under $out)" >&2
   exit 1
 fi

@@ -1,6 +1,7 @@
 // densus_campaign: runs campaign files (campaigns/*.toml) point by point through densus_run.
 //   densus_campaign FILE... --tier quick|paper [--jobs N] [--results DIR] [--dry-run]
 //                   [--slurm [--sbatch-arg ARG]...] [--engine PATH] [--status-every S]
+//                   [--order cheapest|file]
 // Results: DIR/<campaign>/<tier>/<id>.h5 and <id>.log, and manifest.tsv (default DIR: results).
 // Exit status: 0 all done; 1 a point failed; 2 bad input or usage (nothing started);
 // 130 interrupted.
@@ -34,11 +35,13 @@ struct Options {
   int jobs = 0;
   double status_every = 30.0;  ///< seconds between status lines when stdout is not a terminal
   bool dry_run = false, slurm = false;
+  RunOrder order = RunOrder::cheapest;
 };
 
 const char* usage =
     "usage: densus_campaign FILE... --tier TIER [--jobs N] [--results DIR] [--dry-run]\n"
     "                       [--slurm [--sbatch-arg ARG]...] [--engine PATH] [--status-every S]\n"
+    "                       [--order cheapest|file]\n"
     "  --tier       which tier of the files to run (each file says what its tiers are)\n"
     "  --jobs       points run at once (default: the cores available)\n"
     "  --results    results root; a file's runs go to DIR/<file stem>/<tier>/ (default results)\n"
@@ -47,7 +50,9 @@ const char* usage =
     "  --sbatch-arg extra argument for sbatch (repeatable), e.g. --sbatch-arg=--partition=debug\n"
     "  --engine     densus_run to use (default: the one beside densus_campaign)\n"
     "  --status-every S  seconds between status lines when the output is not a terminal\n"
-    "               (default 30)\n";
+    "               (default 30)\n"
+    "  --order      which ready run starts first: the cheapest by its estimated cost (default;\n"
+    "               an interrupted long tier keeps the most points), or the files' order\n";
 
 Options parse_options(int argc, char** argv) {
   Options o;
@@ -72,7 +77,12 @@ Options parse_options(int argc, char** argv) {
       o.status_every = std::stod(take());
     else if (a == "--sbatch-arg")
       o.sbatch_args.push_back(take());
-    else if (a == "--dry-run")
+    else if (a == "--order") {
+      const std::string v = take();
+      if (v != "cheapest" && v != "file")
+        throw std::invalid_argument("--order must be cheapest or file, not '" + v + "'");
+      o.order = v == "cheapest" ? RunOrder::cheapest : RunOrder::file;
+    } else if (a == "--dry-run")
       o.dry_run = true;
     else if (a == "--slurm")
       o.slurm = true;
@@ -240,7 +250,8 @@ int main(int argc, char** argv) {
       title += (title.empty() ? "" : "+") + fs::path(f).stem().string();
     Progress progress(stdout, isatty(fileno(stdout)), title + "/" + o.tier, o.status_every);
     const bool complete =
-        run_chains(chains, {o.engine, o.jobs}, progress, [&] { write_manifests(chains); });
+        run_chains(chains, {o.engine, o.jobs, o.order}, progress,
+                   [&] { write_manifests(chains); });
     write_manifests(chains);
     int failed = 0;
     for (const Chain& c : chains) failed += c.failed();

@@ -154,7 +154,7 @@ std::vector<std::string> engine_arguments(const std::string& engine, const RunPa
 bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Progress& progress,
                 const std::function<void()>& changed) {
   install_handlers();
-  std::vector<Run*> ready;  // runs waiting for a free job, in campaign order
+  std::vector<Run*> ready;  // runs waiting for a free job, in the order they became ready
   std::vector<Chain*> owner;
   double cost_known = 0.0, cost_done = 0.0;
   auto collect = [&](Chain& c) {  // asks a chain for its next run, reports what it skipped
@@ -183,10 +183,14 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
   while (!ready.empty() || !running.empty()) {
     if (signals_seen == 0)
       while (!ready.empty() && static_cast<int>(running.size()) < options.jobs) {
-        Run& r = *ready.front();
-        Chain& c = *owner.front();
-        ready.erase(ready.begin());
-        owner.erase(owner.begin());
+        std::size_t k = 0;  // the first ready run of least cost (ties: the earlier one)
+        if (options.order == RunOrder::cheapest)
+          for (std::size_t j = 1; j < ready.size(); ++j)
+            if (ready[j]->cost < ready[k]->cost) k = j;
+        Run& r = *ready[k];
+        Chain& c = *owner[k];
+        ready.erase(ready.begin() + static_cast<std::ptrdiff_t>(k));
+        owner.erase(owner.begin() + static_cast<std::ptrdiff_t>(k));
         running.push_back(spawn(options.engine, c, r));
         progress.event("start " + r.id + " " + c.campaign() + " " + c.point().label +
                        (r.iteration ? " iteration " + std::to_string(r.iteration) : "") +

@@ -18,9 +18,15 @@
 
 namespace densus::campaign {
 
+/// Which ready run starts when a job frees. Cheapest first (by the estimated particle-steps)
+/// by default: a tier too long for one sitting (the paper tier, ~1/I a point) is interrupted
+/// with the most points finished, and resumes with the long ones. `file`: the files' order.
+enum class RunOrder { cheapest, file };
+
 struct SchedulerOptions {
   std::string engine;  ///< path of densus_run
   int jobs = 1;
+  RunOrder order = RunOrder::cheapest;
 };
 
 /// Runs every chain to its end. `changed` is called after every state change (manifest).
