@@ -48,6 +48,14 @@ for f in constants.tsv curves_K.tsv points_K.tsv collapse.tsv; do
     exit 77
   fi
 done
+# A tier drawn before all its points finished (make figures RUN=0) is checked on those, and
+# says so.
+if [ -s "$tables/meta.tsv" ]; then
+  awk -F'\t' '{ v[$1] = $2 } END {
+    if (v["points_total"] > 0 && v["points_finished"] < v["points_total"])
+      printf "note: partial tier, %d of %d points finished: checked on those only\n",
+             v["points_finished"], v["points_total"] }' "$tables/meta.tsv"
+fi
 
 awk -F'\t' -v tol="$tol" -v tier="$tier" -v known="$known" '
   # One verdict: ok/FAIL, or XFAIL/XPASS for a known failure; returns 1 when it counts.
