@@ -347,6 +347,18 @@ def main(argv):
                 "unless the table says free):")
             d.table(["fraction", "c_i", "χ²_red"], drow)
 
+    # The Fig. 2 inset shows only the frictionless points that do not depend on e (the SM's
+    # rule; densus_e_independent decides from the runs at both restitutions).
+    pairs = ind("e_pairs.tsv")
+    if os.path.exists(pairs):
+        prow = [[r.get("I_over_J", "?"), r.get("inertial_number", "?"),
+                 r.get("restitutions", "?"), r.get("verdict", "?")]
+                for r in read_table(pairs)[2]]
+        kept = sum(r[3] == "independent" for r in prow)
+        d.p(f"Fig. 2 inset, μ_p = 0: {kept} of {len(prow)} points do not depend on e and are "
+            "shown (both restitutions of each); the others:")
+        d.table(["I/J", "I", "e", "verdict"], [r for r in prow if r[3] != "independent"])
+
     d.h(2, "Figures")
     for f in a.figures:
         d.figure(f, CAPTIONS.get(f, f))

@@ -66,7 +66,12 @@ for campaign in fig2_fig3 fig2_inset; do
   }
 done
 "$bin/densus_export" --param=inertial_number $(results_of fig2_fig3) > "$tables/points.tsv"
-"$bin/densus_export" $(results_of fig2_inset) > "$tables/points_mu0.tsv"
+# The Fig. 2 inset: only the frictionless points that do not depend on e (the SM's rule),
+# found by comparing each point's runs at its restitutions (densus_e_independent).
+"$bin/densus_export" --param=restitution --param=inertial_number $(results_of fig2_inset) \
+  > "$tables/points_mu0_all.tsv"
+"$bin/densus_e_independent" --points "$tables/points_mu0_all.tsv" \
+  --out "$tables/points_mu0.tsv" --pairs "$tables/e_pairs.tsv" > "$tables/e_independent.log"
 # Fig. 1 (and its dissipation fit) is left out of a partial tier that has none of its points.
 fig1=yes
 rm -f "$tables"/{points_fig1,dissipation,curves_dissipation,config,profile}.tsv \
