@@ -20,6 +20,9 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
              mu_err = t.numeric_column("mu_err");
   const std::vector<double> n =
       t.has_column("n_grains") ? t.numeric_column("n_grains") : std::vector<double>(t.rows(), 0.0);
+  const std::vector<double> contacts = t.has_column("contacts")
+                                           ? t.numeric_column("contacts")
+                                           : std::vector<double>(t.rows(), std::nan(""));
   const bool balance = t.has_column("pressure") && t.has_column("wall_pressure");
   const std::vector<double> P = balance ? t.numeric_column("pressure") : std::vector<double>{},
                             P_wall =
@@ -47,7 +50,11 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
   for (RestitutionComparison& p : points) {
     std::sort(p.rows.begin(), p.rows.end(),
               [&](std::size_t a, std::size_t b) { return e[a] < e[b]; });
-    for (std::size_t r : p.rows) p.e.push_back(e[r]);
+    p.min_contacts = contacts[p.rows[0]];
+    for (std::size_t r : p.rows) {
+      p.e.push_back(e[r]);
+      p.min_contacts = std::min(p.min_contacts, contacts[r]);
+    }
     bool noisy = false;
     for (std::size_t i = 0; i < p.rows.size(); ++i)
       for (std::size_t j = i + 1; j < p.rows.size(); ++j) {

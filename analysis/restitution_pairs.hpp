@@ -32,6 +32,9 @@ struct RestitutionComparison {
   double max_dphi = 0.0,
          max_dphi_sigma = 0.0;  ///< largest |phi_a - phi_b|, in units of sigma
   double max_dmu = 0.0, max_dmu_sigma = 0.0;
+  /// The fewest contacts per grain over its runs (NaN without a `contacts` column): the SM
+  /// finds the e-independent points "roughly" those with two or more; reported, not used.
+  double min_contacts = 0.0;
   bool independent = false;
   std::string verdict;  ///< "independent", or why not
 };

@@ -352,12 +352,14 @@ def main(argv):
     pairs = ind("e_pairs.tsv")
     if os.path.exists(pairs):
         prow = [[r.get("I_over_J", "?"), r.get("inertial_number", "?"),
-                 r.get("restitutions", "?"), r.get("verdict", "?")]
-                for r in read_table(pairs)[2]]
-        kept = sum(r[3] == "independent" for r in prow)
-        d.p(f"Fig. 2 inset, μ_p = 0: {kept} of {len(prow)} points do not depend on e and are "
-            "shown (both restitutions of each); the others:")
-        d.table(["I/J", "I", "e", "verdict"], [r for r in prow if r[3] != "independent"])
+                 r.get("restitutions", "?"), g(float(r.get("min_contacts", "nan")), 3),
+                 r.get("verdict", "?")] for r in read_table(pairs)[2]]
+        kept = [r for r in prow if r[4] == "independent"]
+        d.p(f"Fig. 2 inset, μ_p = 0: {len(kept)} of {len(prow)} points do not depend on e and "
+            "are shown (both restitutions of each; the SM finds them roughly those with two or "
+            "more contacts a grain):")
+        d.table(["I/J", "I", "e", "contacts a grain (fewest)", "verdict"],
+                kept + [r for r in prow if r[4] != "independent"])
 
     d.h(2, "Figures")
     for f in a.figures:

@@ -79,12 +79,13 @@ int main(int argc, char** argv) {
     for (const auto& p : compared) {
       std::string es;
       for (double e : p.e) es += (es.empty() ? "" : ",") + da::format_number(e);
-      std::printf("I/J = %-8g I = %-10g e = %-8s %s\n", p.I_over_J, p.imposed_I, es.c_str(),
-                  p.verdict.c_str());
+      std::printf("I/J = %-8g I = %-10g e = %-8s contacts >= %-5.2f %s\n", p.I_over_J, p.imposed_I,
+                  es.c_str(), p.min_contacts, p.verdict.c_str());
       rows.push_back({da::format_number(p.I_over_J), da::format_number(p.imposed_I),
                       da::format_number(p.n_grains), es, da::format_number(p.max_dphi),
                       da::format_number(p.max_dphi_sigma), da::format_number(p.max_dmu),
-                      da::format_number(p.max_dmu_sigma), p.independent ? "1" : "0", p.verdict});
+                      da::format_number(p.max_dmu_sigma), da::format_number(p.min_contacts),
+                      p.independent ? "1" : "0", p.verdict});
       if (!p.independent) continue;
       ++independent;
       for (std::size_t r : p.rows) {
@@ -100,10 +101,11 @@ int main(int argc, char** argv) {
     const std::string head = std::string("densus_e_independent ") + densus::git_version() + " on " +
                              points + " (" + how + ")";
     if (!pairs.empty())
-      da::write_table(pairs, {head, "one row per point: its restitutions compared"},
-                      {"I_over_J", "inertial_number", "n_grains", "restitutions", "max_dphi",
-                       "max_dphi_sigma", "max_dmu", "max_dmu_sigma", "independent", "verdict"},
-                      rows);
+      da::write_table(
+          pairs, {head, "one row per point: its restitutions compared"},
+          {"I_over_J", "inertial_number", "n_grains", "restitutions", "max_dphi", "max_dphi_sigma",
+           "max_dmu", "max_dmu_sigma", "min_contacts", "independent", "verdict"},
+          rows);
     std::printf("%d of %zu point(s) independent of e\n", independent, compared.size());
     if (independent == 0) {
       std::fprintf(stderr, "densus_e_independent: no point of %s is independent of e\n",

@@ -44,7 +44,8 @@ TEST(RestitutionPairs, PointsThatAgreeWithinTheirErrorsAreIndependent) {
   EXPECT_EQ(p[0].rows[0], 2u);
   EXPECT_NEAR(p[0].max_dphi, 0.003, 1e-12);
   EXPECT_NEAR(p[0].max_dphi_sigma, 0.003 / std::hypot(0.002, 0.002), 1e-9);
-  EXPECT_FALSE(p[1].independent);  // I/J = 10 ran at one e only
+  EXPECT_TRUE(std::isnan(p[0].min_contacts));  // no contacts column
+  EXPECT_FALSE(p[1].independent);              // I/J = 10 ran at one e only
   EXPECT_EQ(p[1].verdict, "undecided: one restitution only");
 }
 
