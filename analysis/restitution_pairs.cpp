@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace densus::analysis {
@@ -9,7 +10,12 @@ namespace densus::analysis {
 namespace {
 bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); }
 
-std::string rounded(double x, double unit) { return format_number(std::round(x / unit) * unit); }
+/// x to `digits` significant digits, for messages.
+std::string short_number(double x, int digits = 2) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+  return buf;
+}
 }  // namespace
 
 std::vector<RestitutionComparison> compare_restitutions(const Table& t,
@@ -55,7 +61,7 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
       p.e.push_back(e[r]);
       p.min_contacts = std::min(p.min_contacts, contacts[r]);
     }
-    bool noisy = false;
+    bool noisy = false, dependent = false;
     for (std::size_t i = 0; i < p.rows.size(); ++i)
       for (std::size_t j = i + 1; j < p.rows.size(); ++j) {
         const std::size_t a = p.rows[i], b = p.rows[j];
@@ -67,14 +73,16 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
         p.max_dphi_sigma = std::max(p.max_dphi_sigma, dphi / s_phi);
         p.max_dmu_sigma = std::max(p.max_dmu_sigma, dmu / s_mu);
         noisy = noisy || s_phi > c.phi_resolution || s_mu > c.mu_resolution;
+        dependent = dependent || (dphi > c.z * s_phi && dphi > c.phi_unresolved) ||
+                    (dmu > c.z * s_mu && dmu > c.mu_unresolved);
       }
     std::string unsteady;
     if (balance)
       for (std::size_t r : p.rows)
         if (!(std::abs(P[r] / P_wall[r] - 1.0) <= c.max_imbalance))
-          unsteady +=
-              (unsteady.empty() ? "" : ", ") + ("e = " + format_number(e[r]) + " (band P " +
-                                                rounded(P[r] / P_wall[r], 0.001) + " of the load)");
+          unsteady += (unsteady.empty() ? "" : ", ") +
+                      ("e = " + format_number(e[r]) + " (band P " +
+                       short_number(P[r] / P_wall[r], 3) + " of the load)");
     if (p.rows.size() < 2)
       p.verdict = "undecided: one restitution only";
     else if (!unsteady.empty())
@@ -82,10 +90,10 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
     else if (noisy)
       p.verdict = "undecided: combined errors above the resolution (phi " +
                   format_number(c.phi_resolution) + ", mu " + format_number(c.mu_resolution) + ")";
-    else if (p.max_dphi_sigma > c.z || p.max_dmu_sigma > c.z)
-      p.verdict = "depends on e: |d phi| = " + rounded(p.max_dphi, 1e-4) + " (" +
-                  rounded(p.max_dphi_sigma, 0.1) + " sigma), |d mu| = " + rounded(p.max_dmu, 1e-4) +
-                  " (" + rounded(p.max_dmu_sigma, 0.1) + " sigma)";
+    else if (dependent)
+      p.verdict = "depends on e: |d phi| = " + short_number(p.max_dphi) + " (" +
+                  short_number(p.max_dphi_sigma) + " sigma), |d mu| = " + short_number(p.max_dmu) +
+                  " (" + short_number(p.max_dmu_sigma) + " sigma)";
     else
       p.independent = true, p.verdict = "independent";
   }

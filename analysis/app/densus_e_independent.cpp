@@ -1,14 +1,12 @@
-// densus_e_independent: the frictionless points that do not depend on the
-// restitution, for the Fig. 2 inset (analysis/restitution_pairs.hpp).
+// densus_e_independent: the frictionless points that do not depend on the restitution, for
+// the Fig. 2 inset (analysis/restitution_pairs.hpp).
 //
-//   densus_e_independent --points ALL.tsv --out KEPT.tsv [--pairs PAIRS.tsv]
-//   [options]
+//   densus_e_independent --points ALL.tsv --out KEPT.tsv [--pairs PAIRS.tsv] [options]
 //
-// ALL.tsv: densus_export --param=restitution --param=inertial_number of the
-// runs at every e. KEPT.tsv: the rows of ALL.tsv (every e) of the points found
-// independent of e, unchanged. PAIRS.tsv: one row per point, its restitutions,
-// largest differences and verdict. Exit status: 0; 1 on an input error or when
-// no point is independent of e; 2 on a usage error.
+// ALL.tsv: densus_export --param=restitution --param=inertial_number of the runs at every e.
+// KEPT.tsv: the rows of ALL.tsv (every e) of the points found independent of e, unchanged.
+// PAIRS.tsv: one row per point, its restitutions, largest differences and verdict.
+// Exit status: 0; 1 on an input error or when no point is independent of e; 2 on a usage error.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -29,6 +27,7 @@ const char* const usage =
     "  --out FILE            the rows of the points that do not depend on e\n"
     "  --pairs FILE          every point's comparison across its restitutions\n"
     "  --z X                 agreement within X combined standard errors (default 2)\n"
+    "  --phi-unresolved X, --mu-unresolved X   or within these (default 0.002, 0.01)\n"
     "  --phi-resolution X, --mu-resolution X   larger combined errors cannot tell: undecided\n"
     "                        (default 0.01, 0.03)\n"
     "  --max-imbalance X     |P_band / P_wall - 1| above X: not steady (default 0.1)\n";
@@ -51,11 +50,15 @@ int main(int argc, char** argv) {
         out = v;
       else if (flag == "--pairs")
         pairs = v;
-      else if (!number &&
-               (flag == "--z" || flag.ends_with("-resolution") || flag == "--max-imbalance"))
+      else if (!number && (flag == "--z" || flag.ends_with("-resolution") ||
+                           flag.ends_with("-unresolved") || flag == "--max-imbalance"))
         throw std::invalid_argument(flag + " needs a positive number, not '" + v + "'");
       else if (flag == "--z")
         criteria.z = x;
+      else if (flag == "--phi-unresolved")
+        criteria.phi_unresolved = x;
+      else if (flag == "--mu-unresolved")
+        criteria.mu_unresolved = x;
       else if (flag == "--phi-resolution")
         criteria.phi_resolution = x;
       else if (flag == "--mu-resolution")
@@ -94,7 +97,9 @@ int main(int argc, char** argv) {
         kept.push_back(cells);
       }
     }
-    const std::string how = "z = " + da::format_number(criteria.z) + ", resolution phi " +
+    const std::string how = "z = " + da::format_number(criteria.z) + ", unresolved phi " +
+                            da::format_number(criteria.phi_unresolved) + ", mu " +
+                            da::format_number(criteria.mu_unresolved) + ", resolution phi " +
                             da::format_number(criteria.phi_resolution) + ", mu " +
                             da::format_number(criteria.mu_resolution) + ", max imbalance " +
                             da::format_number(criteria.max_imbalance);

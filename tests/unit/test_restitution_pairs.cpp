@@ -63,6 +63,21 @@ TEST(RestitutionPairs, ADifferenceOfFiveSigmaInPhiOrMuDependsOnE) {
   EXPECT_GT(p[1].max_dmu_sigma, 5.0);
 }
 
+TEST(RestitutionPairs, ADifferenceBelowTheResolvedOneIsNoDependence) {
+  // phi differs by 0.0015 at 3.5 sigma of tiny block errors, mu by 0.008 at 4 sigma: both below
+  // what 1000-grain seeds resolve (0.002, 0.01), so independent; 0.0025 in phi is not.
+  const auto p = compare(row(1e4, 0.03, 0.9, 0.7900, 0.0003, 0.300, 0.0014) +
+                         row(1e4, 0.03, 0.1, 0.7915, 0.0003, 0.308, 0.0014) +
+                         row(1e3, 0.03, 0.9, 0.7900, 0.0003, 0.300, 0.0014) +
+                         row(1e3, 0.03, 0.1, 0.7925, 0.0003, 0.300, 0.0014));
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_GT(p[0].max_dphi_sigma, 3.0);
+  EXPECT_GT(p[0].max_dmu_sigma, 3.0);
+  EXPECT_TRUE(p[0].independent) << p[0].verdict;
+  EXPECT_FALSE(p[1].independent);
+  EXPECT_EQ(p[1].verdict.rfind("depends on e: |d phi| = 0.0025", 0), 0u) << p[1].verdict;
+}
+
 TEST(RestitutionPairs, NoisyOrUnsteadyPairsAreLeftOut) {
   // Errors of 0.02 in phi agree with anything: undecided. A band carrying 0.8 of the load is
   // still relaxing: not steady, whatever its values.
