@@ -239,9 +239,11 @@ def main(argv):
         d.banner("SYNTHETIC INPUTS: these tables are test data made from arbitrary constants, "
                  "not simulation results. Nothing below says anything about the physics.")
     done, total = meta.get("points_finished", ""), meta.get("points_total", "")
+    failed = meta.get("points_failed", "0")
     if done.isdigit() and total.isdigit() and int(done) < int(total):
-        d.banner(f"PARTIAL TIER: {done} of {total} points finished (make figures RUN=0 on an "
-                 "interrupted tier); the fits and figures hold those only.")
+        d.banner(f"PARTIAL TIER: {done} of {total} points finished, {failed} failed (see the "
+                 "campaigns' manifest.tsv and run logs); the fits and figures hold the finished "
+                 "ones only.")
     d.p(f"{'HOLDS' if holds else 'DOES NOT HOLD'}: {n_ok} of {len(PAPER)} constants within "
         f"2 combined standard errors of the paper; collapse in K: "
         f"{'PASS' if collapse_pass else 'FAIL'}.", "Verdict:")

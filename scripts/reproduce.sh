@@ -44,19 +44,21 @@ results_of() {  # campaign -> result paths, one per point
               END { for (p in last) print last[p] }' "$manifest" | sort
 }
 
-# Points (a point and seed; a search counts once) finished, against all the manifests list.
-finished=0 total=0
+# Points (a point and seed; a search counts once) finished and failed, against all the
+# manifests list.
+finished=0 failed_points=0 total=0
 for campaign in fig2_fig3 fig2_inset fig1; do
   manifest=$out/$campaign/$tier/manifest.tsv
   [ -s "$manifest" ] || continue
-  read -r f t < <(awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+  read -r f x t < <(awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
     { k = $col["point"] "\t" $col["seed"]; all[k] = 1 }
     $col["status"] ~ /^(done|skipped|complete|reused)/ { done[k] = 1 }
-    END { print length(done), length(all) }' "$manifest")
-  finished=$((finished + f)) total=$((total + t))
+    $col["status"] == "failed" { bad[k] = 1 }
+    END { print length(done), length(bad), length(all) }' "$manifest")
+  finished=$((finished + f)) failed_points=$((failed_points + x)) total=$((total + t))
 done
-[ "$finished" -lt "$total" ] &&
-  echo "reproduce: $finished of $total points finished; the tables hold those only"
+[ "$finished" -lt "$total" ] && echo "reproduce: $finished of $total points finished" \
+  "($failed_points failed); the tables hold the finished ones only"
 
 echo "== tables"
 for campaign in fig2_fig3 fig2_inset; do
@@ -108,6 +110,7 @@ commit	$(git -C "$top" describe --always --dirty)
 date	$(date -u +%Y-%m-%dT%H:%M:%SZ)
 points_finished	$finished
 points_total	$total
+points_failed	$failed_points
 META
 
 echo "== figures"
