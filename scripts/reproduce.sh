@@ -29,8 +29,15 @@ mkdir -p "$tables"
 failed=""
 if [ -z "$analyse_only" ]; then
   echo "== campaigns fig2_fig3 fig2_inset fig1 ($tier)"
+  status=0
   "$bin/densus_campaign" "$top/campaigns/fig2_fig3.toml" "$top/campaigns/fig2_inset.toml" \
-    "$top/campaigns/fig1.toml" --tier "$tier" --jobs "$jobs" --results "$out" || failed=yes
+    "$top/campaigns/fig1.toml" --tier "$tier" --jobs "$jobs" --results "$out" || status=$?
+  if [ "$status" -eq 130 ]; then
+    echo "reproduce: interrupted; the same command resumes, and 'make figures RUN=0'" \
+      "draws what is finished" >&2
+    exit 130
+  fi
+  [ "$status" -eq 0 ] || failed=yes
 fi
 
 # One row per finished run (each replicate seed its own); for a phi-target search, its last
