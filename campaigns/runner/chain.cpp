@@ -46,7 +46,7 @@ Run Chain::make_run(double inertial_number) {
   r.id = hash_id(identity_text(r.params, keys));
   r.params.output = (std::filesystem::path(dir_) / (r.id + ".h5")).string();
   r.log = (std::filesystem::path(dir_) / (r.id + ".log")).string();
-  r.cost = estimated_particle_steps(r.params);
+  r.cost = estimated_seconds(r.params);
   return r;
 }
 

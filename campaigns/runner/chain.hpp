@@ -24,7 +24,7 @@ struct Run {
   std::string note;         ///< why skipped / failed / rerun
   std::string git_version;  ///< of the result, once there
   std::optional<double> phi;
-  double cost = 0.0;  ///< estimated particle-steps
+  double cost = 0.0;  ///< estimated core-seconds (point.hpp, estimated_seconds)
   std::string campaign;  ///< the campaign file, whose text the result file records
 };
 

@@ -115,14 +115,6 @@ std::string describe(const Run& r, const Chain& c) {
   return r.id + "  " + c.campaign() + "  " + buf + "  " + c.point().label;
 }
 
-/// Engine cost per particle-step for --dry-run, measured at N ~ 1000 on the 2-core machine of
-/// the README (quiet, densus_run's own figure): dry 20 ns, with drag and the fluid profile 50,
-/// with lubrication films too 240.
-double ns_per_particle_step(const RunParams& p) {
-  if (p.lubrication) return 240.0;
-  return p.I_over_J > 0.0 ? 50.0 : 20.0;
-}
-
 /// --dry-run: what would run now, with its estimated cost. Writes nothing.
 int dry_run(std::vector<Chain>& chains) {
   double total = 0.0, seconds = 0.0;
@@ -133,9 +125,8 @@ int dry_run(std::vector<Chain>& chains) {
       if (done.status == "skipped") std::printf("reuse  %s\n", describe(done, c).c_str());
     if (!r && c.waiting()) {  // a continuation: starts once the point before it is done
       ++to_run;
-      const double cost = estimated_particle_steps(c.point().params);
-      const double t = cost * ns_per_particle_step(c.point().params) * 1e-9;
-      total += cost;
+      const double t = estimated_seconds(c.point().params);
+      total += estimated_particle_steps(c.point().params);
       seconds += t;
       std::printf("later  %s  %s  ~%s (continues from I=%g)\n", c.campaign().c_str(),
                   c.point().label.c_str(), Progress::duration(t).c_str(),
@@ -144,8 +135,8 @@ int dry_run(std::vector<Chain>& chains) {
     }
     if (!r) continue;
     ++to_run;
-    const double t = r->cost * ns_per_particle_step(r->params) * 1e-9;
-    total += r->cost;
+    const double t = r->cost;
+    total += estimated_particle_steps(r->params);
     seconds += t;
     std::printf("run    %s  ~%s%s\n", describe(*r, c).c_str(), Progress::duration(t).c_str(),
                 c.point().control == Control::phi_target ? " (first of a phi search)" : "");

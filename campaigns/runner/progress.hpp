@@ -4,7 +4,7 @@
 // above it. Otherwise (a log): events as they happen and a status line every 30 s
 // (densus_campaign --status-every).
 //
-// ETA: each run has an estimated cost (particle-steps, point.hpp); the campaign fraction is
+// ETA: each run has an estimated cost (core-seconds, point.hpp); the campaign fraction is
 // (cost of finished runs + cost x strain fraction of running ones) / cost of every run known,
 // and ETA = elapsed x (1 - f) / f. A phi search adds runs as it goes, so its ETA grows then.
 // A point's ETA is that of its phase: the time since the phase was first seen x (strain left /

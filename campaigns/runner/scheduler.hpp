@@ -18,7 +18,7 @@
 
 namespace densus::campaign {
 
-/// Which ready run starts when a job frees. Cheapest first (by the estimated particle-steps)
+/// Which ready run starts when a job frees. Cheapest first (by the estimated core-seconds)
 /// by default: a tier too long for one sitting (the paper tier, ~1/I a point) is interrupted
 /// with the most points finished, and resumes with the long ones. `file`: the files' order.
 enum class RunOrder { cheapest, file };

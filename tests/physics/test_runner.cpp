@@ -173,13 +173,16 @@ TEST_F(Runner, AFailedPointDoesNotStopTheOthers) {
   EXPECT_EQ(count(manifest, "\tdone\t"), 1) << manifest;
 }
 
-// A point costs ~ strain/I particle-steps: by default the cheapest ready run starts first (the
-// highest I here), with --order file the files' order.
+// A point costs ~ strain/I particle-steps, each 2.5 x dearer wet than dry (point.hpp): by
+// default the cheapest ready run in core-seconds starts first, with --order file the files'
+// order. The wet point #4 has the fewest particle-steps but comes after the dry #3.
 TEST_F(Runner, TheCheapestRunStartsFirstUnlessTheFileOrderIsAsked) {
   const std::string points = tiny_head +
                              "[[points]]\nI_over_J = 0\ninertial_number = 0.1\n"
                              "[[points]]\nI_over_J = 0\ninertial_number = 0.4\n"
-                             "[[points]]\nI_over_J = 0\ninertial_number = 0.2\n";
+                             "[[points]]\nI_over_J = 0\ninertial_number = 0.2\n"
+                             "[[points]]\nI_over_J = 10\ninertial_number = 0.4\n"
+                             "dilation_strain = 0\n";
   auto started = [](const std::string& output) {  // the points' numbers, in start order
     std::string order;
     const std::regex start("start [0-9a-f]{16} .*\\[\\[points\\]\\] #([0-9])");
@@ -190,11 +193,11 @@ TEST_F(Runner, TheCheapestRunStartsFirstUnlessTheFileOrderIsAsked) {
   write(root / "cheap.toml", points);
   const Result cheapest = run_campaign(args("cheap.toml") + " --jobs 1");
   ASSERT_EQ(cheapest.status, 0) << cheapest.output;
-  EXPECT_EQ(started(cheapest.output), "231") << cheapest.output;
+  EXPECT_EQ(started(cheapest.output), "2341") << cheapest.output;
   write(root / "file.toml", points);
   const Result in_file = run_campaign(args("file.toml") + " --jobs 1 --order file");
   ASSERT_EQ(in_file.status, 0) << in_file.output;
-  EXPECT_EQ(started(in_file.output), "123") << in_file.output;
+  EXPECT_EQ(started(in_file.output), "1234") << in_file.output;
   const Result bad = run_campaign(args("file.toml") + " --order fastest");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.output.find("--order must be cheapest or file, not 'fastest'"),
