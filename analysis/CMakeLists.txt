@@ -20,7 +20,9 @@ endif()
 # collapse. The viscous points at large K bend away from the sqrt(K) law (fitted at K <= 0.02,
 # phi_c is the paper's), and the paper's local Archimedes factor does not collapse them even
 # there. They are strict expected failures (XFAIL; an XPASS fails the test).
-# constants.paper checks results/paper, written by `make figures`, whenever it exists.
+# constants.paper checks results/paper, written by `make figures`, whenever it exists; a
+# partial paper tier (make figures RUN=0 before all its points finished) is printed, not judged
+# (skipped).
 set(QUICK_TIER_RESULTS ${CMAKE_BINARY_DIR}/quick_tier)
 add_test(NAME quick_tier
   COMMAND sh -c "rm -rf '${QUICK_TIER_RESULTS}' && DENSUS_BIN='${CMAKE_BINARY_DIR}/bin' \

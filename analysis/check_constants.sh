@@ -2,7 +2,7 @@
 # analysis/check_constants.sh TABLES TIER: do the fitted constants of a tier reproduce the
 # paper's (issue 6 (b), (c))? Reads TABLES/constants.tsv and TABLES/curves_K.tsv (densus_fit)
 # and TABLES/collapse.tsv, prints one line per check, and exits 0 when all hold, 1 when one
-# fails, 77 (CTest's "skipped") when the tier's results do not exist.
+# fails, 77 (CTest's "skipped") when the tier's results do not exist or are partial.
 #
 # The paper's values (PRL 109, 118305) live only here and in the figures' annotations.
 # Tolerances:
@@ -48,13 +48,15 @@ for f in constants.tsv curves_K.tsv points_K.tsv collapse.tsv; do
     exit 77
   fi
 done
-# A tier drawn before all its points finished (make figures RUN=0) is checked on those, and
-# says so.
+# A tier drawn before all its points finished (make figures RUN=0) is checked on those for
+# information, and the check then exits 77 (skipped): the tier's results do not exist yet.
+partial=""
 if [ -s "$tables/meta.tsv" ]; then
-  awk -F'\t' '{ v[$1] = $2 } END {
+  partial=$(awk -F'\t' '{ v[$1] = $2 } END {
     if (v["points_total"] > 0 && v["points_finished"] < v["points_total"])
-      printf "note: partial tier, %d of %d points finished: checked on those only\n",
-             v["points_finished"], v["points_total"] }' "$tables/meta.tsv"
+      printf "%d of %d points finished", v["points_finished"], v["points_total"] }' \
+    "$tables/meta.tsv")
+  [ -z "$partial" ] || echo "note: partial tier, $partial: checked on those for information only"
 fi
 
 awk -F'\t' -v tol="$tol" -v tier="$tier" -v known="$known" '
@@ -117,4 +119,11 @@ awk -F'\t' -v tol="$tol" -v tier="$tier" -v known="$known" '
     if (n_known) printf ", %d known failure(s) (XFAIL)", xfails
     printf "\n"
     exit fails > 0
-  }' "$tables/constants.tsv" "$tables/points_K.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv"
+  }' "$tables/constants.tsv" "$tables/points_K.tsv" "$tables/curves_K.tsv" "$tables/collapse.tsv" ||
+  status=$?
+if [ -n "$partial" ]; then
+  echo "check_constants.sh: the $tier tier is partial ($partial): not judged (skipped);" \
+    "'make figures TIER=$tier' completes it"
+  exit 77
+fi
+exit "${status:-0}"
