@@ -249,11 +249,12 @@ def main(argv):
         f"{'PASS' if collapse_pass else 'FAIL'}.", "Verdict:")
     fig_s = f"; figures drawn in {duration(a.figure_seconds)}" \
         if a.figure_seconds is not None else ""
-    d.table(["tier", "wall-clock", "commit", "date"],
-            [[meta.get("tier", "?"), duration(float(meta["wall_seconds"]))
-              if meta.get("wall_seconds", "").replace(".", "", 1).isdigit()
-              else meta.get("wall_seconds", "?"), meta.get("commit", "?"),
-              meta.get("date", "?")]])
+    def seconds(key):
+        v = meta.get(key, "")
+        return duration(float(v)) if v.replace(".", "", 1).isdigit() else v or "?"
+    d.table(["tier", "wall-clock", "the runs' own clocks (core time)", "commit", "date"],
+            [[meta.get("tier", "?"), seconds("wall_seconds"), seconds("run_core_seconds"),
+              meta.get("commit", "?"), meta.get("date", "?")]])
     d.p(f"Figures: {', '.join(a.figures) or 'none'}{fig_s}.")
 
     d.h(2, "Constants of Eqs. 6–7 (global fit, K = J + αI²)")

@@ -110,6 +110,12 @@ if [ -n "$fig1" ]; then
   "$bin/densus_snapshot" "${first%.h5}.state.h5" "$first" "$tables"
 fi
 
+# The runs' own clocks, summed over the tables' rows (core-seconds; a search's last iterate).
+run_seconds=$(awk -F'\t' '/^#/ { next }
+  !h[FILENAME]++ { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+  { s += $col["wall_seconds"] } END { printf "%.0f", s }' "$tables/points.tsv" \
+  "$tables/points_mu0_all.tsv" ${fig1:+"$tables/points_fig1.tsv"})
+
 cat > "$tables/meta.tsv" <<META
 tier	$tier
 wall_seconds	$(( $(date +%s) - start ))
@@ -118,6 +124,7 @@ date	$(date -u +%Y-%m-%dT%H:%M:%SZ)
 points_finished	$finished
 points_total	$total
 points_failed	$failed_points
+run_core_seconds	$run_seconds
 META
 
 echo "== figures"
