@@ -104,7 +104,8 @@ void Chain::finished(Run& run, int exit_status) {
                      ? "interrupted"
                      : "failed";
     run.note = "densus_run exit status " + std::to_string(exit_status) + ", see " + run.log;
-    over_ = failed_ = true;
+    over_ = true;
+    failed_ = run.status == "failed";  // an interrupted run resumes next time: not a failure
     return;
   }
   const ResultCheck check = check_result(run.params.output, run.params);

@@ -287,7 +287,7 @@ TEST_F(Runner, InterruptStopsCleanlyAndTheRunResumesFromItsCheckpoint) {
   if (pid == 0) {
     const std::string exe = (bin_dir() / "densus_campaign").string();
     const std::string file = (root / "long.toml").string(), res = (root / "results").string();
-    freopen("/dev/null", "w", stdout);
+    freopen((root / "out.txt").c_str(), "w", stdout);
     execl(exe.c_str(), exe.c_str(), file.c_str(), "--tier", "tiny", "--results", res.c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
@@ -309,6 +309,9 @@ TEST_F(Runner, InterruptStopsCleanlyAndTheRunResumesFromItsCheckpoint) {
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_EQ(results_in(dir), 0);
   EXPECT_EQ(count(read(dir / "manifest.tsv"), "\tinterrupted\t"), 1);
+  const std::string out = read(root / "out.txt");  // an interrupted run is not a failed one
+  EXPECT_NE(out.find("0 failed"), std::string::npos) << out;
+  EXPECT_EQ(out.find("1 failed"), std::string::npos) << out;
   int checkpoints = 0;
   for (const auto& e : fs::directory_iterator(dir))
     checkpoints += e.path().string().ends_with(".ckpt.h5");
