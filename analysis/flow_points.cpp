@@ -75,13 +75,19 @@ void drop_rows(FlowPoints& p, const std::vector<bool>& drop) {
   filter(p.replicate_of);
 }
 
+bool pressure_balanced(double pressure, double wall_pressure, double max_imbalance) {
+  return std::abs(pressure / wall_pressure - 1.0) <= max_imbalance;
+}
+
+bool same_control_number(double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); }
+
 std::vector<std::string> unbalanced_points(FlowPoints& p, double max_imbalance, bool keep) {
   std::vector<std::string> messages;
   if (p.pressure.size() != p.size() || p.wall_pressure.size() != p.size()) return messages;
   std::vector<bool> drop(p.size(), false);
   for (std::size_t r = 0; r < p.size(); ++r) {
+    if (pressure_balanced(p.pressure[r], p.wall_pressure[r], max_imbalance)) continue;
     const double imbalance = p.pressure[r] / p.wall_pressure[r] - 1.0;
-    if (std::abs(imbalance) <= max_imbalance) continue;  // NaN is unbalanced too
     drop[r] = !keep;
     messages.push_back(p.source + ":" + row_label(p, r) + ": the band's P^p = " +
                        format_number(p.pressure[r]) + " differs from the wall's load " +
@@ -147,15 +153,15 @@ std::vector<std::string> merge_replicates(FlowPoints& p) {
   const bool keyed = p.replicate_of.size() == p.size();
   const bool imposed = p.imposed_I.size() == p.size();
   if (!keyed && !imposed) return messages;
-  auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); };
   const bool sized = p.n_grains.size() == p.size();
   std::vector<std::vector<std::size_t>> groups;  // in order of first appearance
   for (std::size_t r = 0; r < p.size(); ++r) {
     auto g = std::find_if(groups.begin(), groups.end(), [&](const auto& rows) {
       const std::size_t q = rows[0];
       if (keyed) return p.replicate_of[q] == p.replicate_of[r];
-      return same(p.I_over_J[q], p.I_over_J[r]) && same(p.imposed_I[q], p.imposed_I[r]) &&
-             (!sized || same(p.n_grains[q], p.n_grains[r]));
+      return same_control_number(p.I_over_J[q], p.I_over_J[r]) &&
+             same_control_number(p.imposed_I[q], p.imposed_I[r]) &&
+             (!sized || same_control_number(p.n_grains[q], p.n_grains[r]));
     });
     if (g == groups.end())
       groups.push_back({r});

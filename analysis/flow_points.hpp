@@ -44,6 +44,11 @@ struct FlowPoints {
 /// transient shows in every seed.
 std::vector<std::string> unbalanced_points(FlowPoints& points, double max_imbalance, bool keep);
 inline constexpr double kPressureImbalance = 0.1;  ///< default max_imbalance
+/// |P_band / P_wall - 1| <= max_imbalance (false for NaN): the test of unbalanced_points().
+bool pressure_balanced(double pressure, double wall_pressure, double max_imbalance);
+/// Equal values of a run parameter read back from a table (I/J, imposed I, n_grains, e):
+/// within a relative 1e-9, as the tables print them.
+bool same_control_number(double a, double b);
 
 /// The fitted range of Eqs. 6-7. They generalise laws found at small I and J (the paper's
 /// refs. daCruz05, BGP11); at large J the viscous branch bends away from b sqrt(J) (Boyer's

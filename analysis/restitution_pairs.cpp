@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "analysis/flow_points.hpp"
+
 namespace densus::analysis {
 
 namespace {
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); }
-
 /// x to `digits` significant digits, for messages.
 std::string short_number(double x, int digits = 2) {
   char buf[32];
@@ -37,14 +37,15 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
   std::vector<RestitutionComparison> points;  // in order of first appearance
   for (std::size_t r = 0; r < t.rows(); ++r) {
     auto p = std::find_if(points.begin(), points.end(), [&](const RestitutionComparison& q) {
-      return same(q.I_over_J, I_over_J[r]) && same(q.imposed_I, imposed[r]) && q.n_grains == n[r];
+      return same_control_number(q.I_over_J, I_over_J[r]) &&
+             same_control_number(q.imposed_I, imposed[r]) && same_control_number(q.n_grains, n[r]);
     });
     if (p == points.end()) {
       p = points.insert(points.end(), RestitutionComparison{});
       p->I_over_J = I_over_J[r], p->imposed_I = imposed[r], p->n_grains = n[r];
     }
     for (std::size_t q : p->rows)
-      if (same(e[q], e[r]))
+      if (same_control_number(e[q], e[r]))
         throw std::invalid_argument(t.source() + ":" + std::to_string(t.line_of_row(q)) + "," +
                                     std::to_string(t.line_of_row(r)) +
                                     ": two rows of one point (I/J = " + format_number(I_over_J[r]) +
@@ -79,7 +80,7 @@ std::vector<RestitutionComparison> compare_restitutions(const Table& t,
     std::string unsteady;
     if (balance)
       for (std::size_t r : p.rows)
-        if (!(std::abs(P[r] / P_wall[r] - 1.0) <= c.max_imbalance))
+        if (!pressure_balanced(P[r], P_wall[r], c.max_imbalance))
           unsteady += (unsteady.empty() ? "" : ", ") +
                       ("e = " + format_number(e[r]) + " (band P " +
                        short_number(P[r] / P_wall[r], 3) + " of the load)");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/flow_points.hpp"
 #include "analysis/table.hpp"
 
 namespace densus::analysis {
@@ -22,7 +23,7 @@ struct RestitutionCriteria {
   /// A pair whose combined error exceeds these cannot tell: "undecided", left out (a noisy
   /// pair would agree trivially).
   double phi_resolution = 0.01, mu_resolution = 0.03;
-  double max_imbalance = 0.1;  ///< |P_band / P_wall - 1| above it: not steady, left out
+  double max_imbalance = kPressureImbalance;  ///< pressure_balanced() fails: not steady, left out
 };
 
 /// One campaign point at its restitutions (rows sorted by e), and the verdict.

@@ -8,7 +8,6 @@
 // PAIRS.tsv: one row per point, its restitutions, largest differences and verdict.
 // Exit status: 0; 1 on an input error or when no point is independent of e; 2 on a usage error.
 #include <cstdio>
-#include <iostream>
 #include <string>
 #include <vector>
 
@@ -20,10 +19,8 @@ namespace da = densus::analysis;
 
 namespace {
 const char* const usage =
-    "usage: densus_e_independent --points FILE --out FILE [--pairs FILE] "
-    "[options]\n"
-    "  --points FILE         densus_export table with restitution and "
-    "inertial_number columns\n"
+    "usage: densus_e_independent --points FILE --out FILE [--pairs FILE] [options]\n"
+    "  --points FILE         densus_export table with restitution and inertial_number columns\n"
     "  --out FILE            the rows of the points that do not depend on e\n"
     "  --pairs FILE          every point's comparison across its restitutions\n"
     "  --z X                 agreement within X combined standard errors (default 2)\n"
