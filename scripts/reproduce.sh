@@ -41,12 +41,14 @@ if [ -z "$analyse_only" ]; then
 fi
 
 # One row per finished run (each replicate seed its own); for a phi-target search, its last
-# iterate (the manifest's order).
+# iterate (the manifest's order). A finished run's manifest status:
+finished_status='^(done|skipped|complete|reused)'
 results_of() {  # campaign -> result paths, one per point
   local manifest=$out/$1/$tier/manifest.tsv
   [ -s "$manifest" ] || { echo "reproduce: no manifest $manifest" >&2; exit 1; }
-  awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
-              $col["status"] ~ /^(done|skipped|complete|reused)/ {
+  awk -F'\t' -v finished="$finished_status" '
+              NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+              $col["status"] ~ finished {
                 last[$col["point"] "\t" $col["seed"]] = $col["path"] }
               END { for (p in last) print last[p] }' "$manifest" | sort
 }
@@ -57,9 +59,10 @@ finished=0 failed_points=0 total=0
 for campaign in fig2_fig3 fig2_inset fig1; do
   manifest=$out/$campaign/$tier/manifest.tsv
   [ -s "$manifest" ] || continue
-  read -r f x t < <(awk -F'\t' 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+  read -r f x t < <(awk -F'\t' -v finished="$finished_status" '
+    NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
     { k = $col["point"] "\t" $col["seed"]; all[k] = 1 }
-    $col["status"] ~ /^(done|skipped|complete|reused)/ { done[k] = 1 }
+    $col["status"] ~ finished { done[k] = 1 }
     $col["status"] == "failed" { bad[k] = 1 }
     END { print length(done), length(bad), length(all) }' "$manifest")
   finished=$((finished + f)) failed_points=$((failed_points + x)) total=$((total + t))
