@@ -6,9 +6,10 @@
 // ns_per_particle_step is wall-clock; cpu_ns_per_particle_step (median of the same runs) is the
 // process CPU time, all threads summed, steadier on a loaded machine.
 // Default: sizes 1000, 4000, 16000, 64000 on one thread, and 64000 also on 2 threads
-// (--threaded-sizes, --threads); a few minutes on 2 cores. Lines starting with # are comments
-// (the load averages before and after: on a shared machine, a load near the core count means
-// another job is competing and the threaded rows are not to be trusted).
+// (--threaded-sizes, --threads), then one line "dense ..." (dense_row: the N = 1000 cell at
+// I = 0.01, dry and with the fluid, wet_over_dry); a few minutes on 2 cores. Lines starting
+// with # are comments (the load averages before and after: on a shared machine, a load near the
+// core count means another job is competing and the threaded rows are not to be trusted).
 //
 // Every size measures the same steady state: the cell keeps the height of the N = 1000 square
 // cell (~33 d) and grows along x (aspect = 1000/N), and the timing starts after 3 strains.
@@ -56,8 +57,9 @@ std::vector<std::size_t> parse_sizes(const char* c) {
   return out;
 }
 
-/// The steady dry shear cell of n grains: prepared, then sheared for 3 strains.
-Scene prepared_cell(std::size_t n, const LudingParams& contact, const Threads& threads) {
+/// The steady dry shear cell of n grains: prepared, then sheared for 3 strains at I = shear_rate.
+Scene prepared_cell(std::size_t n, const LudingParams& contact, const Threads& threads,
+                    double shear_rate = 0.1) {
   CellParams cell;
   cell.n_grains = n;
   cell.aspect = 1000.0 / static_cast<double>(n);  // the height of the N = 1000 square cell
@@ -70,7 +72,7 @@ Scene prepared_cell(std::size_t n, const LudingParams& contact, const Threads& t
   loose.ke_per_grain = 1e-4;
   loose.load_tolerance = 0.05;
   compress_to_jammed(s, pipeline, loose);
-  start_shear(s, pipeline, 0.1);
+  start_shear(s, pipeline, shear_rate);
   // Leave the start-up transient (dilation, then recompaction; see the top of the file).
   while (s.strain < 3.0) advance(s, pipeline);
   return s;
@@ -182,6 +184,57 @@ struct Timing {
 };
 }  // namespace
 
+/// What timed segments from one state measured: ns per particle-step of each (wall-clock), and
+/// the means of the touching pairs and listed pairs a grain, the rebuilds of the last segment
+/// and a hash of the grains after the first.
+struct Segments {
+  std::vector<double> ns;
+  double contacts_per_particle = 0.0, neighbours_per_particle = 0.0;
+  std::size_t builds = 0;
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of positions and velocities
+};
+
+/// `repeats` segments of `steps` steps, each from `start`, dry or (viscosity > 0) with drag,
+/// Archimedes and the campaigns' fluid profile (a solve every 200 steps, memory 10^4), which
+/// starts afresh in each segment.
+Segments time_segments(const Scene& start, const LudingParams& contact, long steps,
+                       int repeats, double viscosity) {
+  Segments out;
+  const double np = static_cast<double>(start.particles.size());
+  std::size_t contacts = 0, pairs = 0;
+  for (int r = 0; r < repeats; ++r) {
+    Scene s = start;
+    StepPipeline pipeline;
+    pipeline.add(std::make_unique<ContactForces>(contact));
+    if (viscosity > 0.0) {
+      FluidParams fluid;
+      fluid.viscosity = viscosity;
+      fluid.profile_every = 200;
+      fluid.profile_memory = 10000;
+      DragParams drag;
+      drag.viscosity = viscosity;
+      pipeline.fluid = make_fluid_coupling(fluid, drag, s);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < steps; ++k) {
+      advance(s, pipeline);
+      contacts += pipeline.find<ContactForces>()->contacts;
+      pairs += s.neighbours.size();
+    }
+    out.builds = s.neighbours.builds() - start.neighbours.builds();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out.ns.push_back(1e9 * sec / (static_cast<double>(steps) * np));
+    if (r == 0)
+      for (const auto* v : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy})
+        for (double q : *v)
+          out.hash = (out.hash ^ std::bit_cast<std::uint64_t>(q)) * 1099511628211ull;
+  }
+  const double samples = static_cast<double>(steps) * repeats * np;
+  out.contacts_per_particle = 2.0 * static_cast<double>(contacts) / samples;
+  out.neighbours_per_particle = static_cast<double>(pairs) / samples;
+  return out;
+}
+
 /// --replay=FILE: the steady N = 1000 cell read from FILE (prepared and written there first if
 /// FILE does not exist), then `repeats` timed segments of particle_steps / N steps, each from
 /// that same state. Every segment does the same work, so the fastest is the cost without the
@@ -200,47 +253,48 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
     write_checkpoint(path, start, {}, {}, {{"what", "densus_bench --replay state"}});
   }
   if (skin > 0.0) start.neighbours.set_skin(skin);
-  std::vector<double> ns;
-  std::size_t contacts = 0, pairs = 0, builds = 0;
-  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a of the final positions and velocities
-  const double np = static_cast<double>(start.particles.size());
-  const long steps = std::max<long>(1, particle_steps / static_cast<long>(np));
-  for (int r = 0; r < repeats; ++r) {
-    Scene s = start;
-    contacts = pairs = 0;
-    StepPipeline pipeline;  // anew each segment: the fluid's profile too starts afresh
-    pipeline.add(std::make_unique<ContactForces>(contact));
-    if (viscosity > 0.0) {  // the campaigns' fluid: a profile every 200 steps, memory 10^4
-      FluidParams fluid;
-      fluid.viscosity = viscosity;
-      fluid.profile_every = 200;
-      fluid.profile_memory = 10000;
-      DragParams drag;
-      drag.viscosity = viscosity;
-      pipeline.fluid = make_fluid_coupling(fluid, drag, s);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < steps; ++k) {
-      advance(s, pipeline);
-      contacts += pipeline.find<ContactForces>()->contacts;
-      pairs += s.neighbours.size();
-    }
-    builds = s.neighbours.builds() - start.neighbours.builds();
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ns.push_back(1e9 * sec / (static_cast<double>(steps) * np));
-    if (r == 0)
-      for (const auto* v : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy})
-        for (double q : *v) hash = (hash ^ std::bit_cast<std::uint64_t>(q)) * 1099511628211ull;
-  }
+  const long steps =
+      std::max<long>(1, particle_steps / static_cast<long>(start.particles.size()));
+  const Segments t = time_segments(start, contact, steps, repeats, viscosity);
   std::printf("replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
               "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f "
               "viscosity=%g steps=%ld "
               "repeats=%d strain=%.3f state_hash=%016llx\n",
-              path.c_str(), start.particles.size(), *std::min_element(ns.begin(), ns.end()),
-              median(ns), 2.0 * static_cast<double>(contacts) / (static_cast<double>(steps) * np),
-              static_cast<double>(pairs) / (static_cast<double>(steps) * np), builds,
+              path.c_str(), start.particles.size(), *std::min_element(t.ns.begin(), t.ns.end()),
+              median(t.ns), t.contacts_per_particle, t.neighbours_per_particle, t.builds,
               start.neighbours.skin(), viscosity, steps, repeats, start.strain,
-              static_cast<unsigned long long>(hash));
+              static_cast<unsigned long long>(t.hash));
+}
+
+/// The dense row: the N = 1000 cell sheared dry at I = 0.01 for 3 strains (z ~ 2 contacts a
+/// grain, as in the paper tier's low-I points; the I = 0.1 cell above has z ~ 0.5), then timed
+/// from that one state dry and with the fluid, the two alternating so that both see the same
+/// load. wet_over_dry is the ratio of the medians. The fluid's cost does not depend on eta_f,
+/// but the state does: at eta_f = 0.1 (I/J = 10) the segments, started from the dry state, went
+/// from z = 1.9 to 2.6 and the ratio mixed the fluid's cost with that of more contacts; at
+/// eta_f = 10^-3 (I/J = 10^3, an inertial point of Figs. 2-3) both keep the dry state's z.
+void dense_row(const LudingParams& contact, long particle_steps, int runs) {
+  const double shear_rate = 0.01, viscosity = 1e-3;
+  const Scene start = prepared_cell(1000, contact, Threads{}, shear_rate);
+  const long steps =
+      std::max<long>(1000, particle_steps / static_cast<long>(start.particles.size()));
+  Segments dry, wet;
+  for (int r = 0; r < runs; ++r) {
+    const Segments d = time_segments(start, contact, steps, 1, 0.0);
+    const Segments w = time_segments(start, contact, steps, 1, viscosity);
+    dry.ns.push_back(d.ns[0]);
+    wet.ns.push_back(w.ns[0]);
+    dry.contacts_per_particle += d.contacts_per_particle / runs;
+    wet.contacts_per_particle += w.contacts_per_particle / runs;
+  }
+  std::printf("dense N=%zu threads=1 inertial_number=%g viscosity=%g dry_ns_per_particle_step=%.3f "
+              "wet_ns_per_particle_step=%.3f wet_over_dry=%.3f dry_min=%.3f wet_min=%.3f "
+              "contacts_per_particle_dry=%.3f contacts_per_particle_wet=%.3f runs=%d steps=%ld\n",
+              start.particles.size(), shear_rate, viscosity, median(dry.ns), median(wet.ns),
+              median(wet.ns) / median(dry.ns), *std::min_element(dry.ns.begin(), dry.ns.end()),
+              *std::min_element(wet.ns.begin(), wet.ns.end()), dry.contacts_per_particle,
+              wet.contacts_per_particle, runs, steps);
+  std::fflush(stdout);
 }
 
 int main(int argc, char** argv) {
@@ -250,6 +304,7 @@ int main(int argc, char** argv) {
   std::optional<int> runs_given;
   std::optional<long> particle_steps_given;
   double tile_strain = 0.5;
+  bool dense = true;
   std::string replay_path;
   double skin = 0.0;       // 0: the cell's own (0.15)
   double viscosity = 0.0;  // 0: dry
@@ -271,15 +326,19 @@ int main(int argc, char** argv) {
       skin = std::atof(arg.c_str() + 7);
     } else if (arg.rfind("--replay=", 0) == 0) {
       replay_path = arg.substr(9);
+    } else if (arg == "--no-dense") {
+      dense = false;
     } else if (arg.rfind("--tile-strain=", 0) == 0) {
       tile_strain = std::atof(arg.c_str() + 14);
     } else {
       std::fprintf(stderr,
                    "usage: densus_bench [--sizes=1000,4000,16000,64000] [--threaded-sizes=64000] "
                    "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5] "
+                   "[--no-dense] "
                    "[--replay=FILE [--skin=0.15] [--viscosity=0]]\n"
                    "  every size runs on 1 thread; the threaded sizes also on --threads, with a "
-                   "speedup field (--threaded-sizes= for none)\n"
+                   "speedup field (--threaded-sizes= for none); then the dense row, dry and "
+                   "wet (--no-dense: none)\n"
                    "  --replay=FILE: the N = 1000 cell from FILE (written first if absent), "
                    "--runs segments of --particle-steps each from that state (default 20 of "
                    "1e6), --skin: the neighbour list's skin [d] from the saved state on, "
@@ -361,5 +420,6 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
+  if (dense) dense_row(contact, particle_steps, runs);
   print_load("after");
 }
