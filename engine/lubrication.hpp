@@ -27,7 +27,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/exact_math.hpp"
 #include "engine/neighbour_list.hpp"
+#include "engine/units.hpp"
 
 namespace densus {
 
@@ -42,8 +44,7 @@ struct LubricationParams {
 
 class Lubrication {
  public:
-  explicit Lubrication(const LubricationParams& params, double d_max = 1.5,
-                       double skin = 0.15);
+  explicit Lubrication(const LubricationParams& params, double d_max = 1.5, double skin = 0.15);
   /// Applies the film impulses of one step dt to the velocities; returns the dissipated
   /// energy (>= 0).
   double relax(Scene& s, double dt);
@@ -57,28 +58,34 @@ class Lubrication {
   std::map<std::string, std::vector<double>> state() const;
   void restore(const std::map<std::string, std::vector<double>>& state);
   /// Number of pairs inside the cutoff at the last step.
-  std::size_t active_pairs() const { return films_.size(); }
+  std::size_t active_pairs() const { return films_.count; }
   /// Energy the walls fed through films in the last step along their imposed x-velocity,
   /// -(x-impulse on wall grain) v_wall (the y-work is the top wall's own kinetic energy).
   double injected_energy() const { return injected_; }
 
  private:
-  /// A pair inside the cutoff, for the step: geometry and the exact decay over dt/2.
-  struct Film {
-    std::uint32_t k;                ///< index in list_
-    double nx, ny;                  ///< unit vector from j to i
-    double wi, wj;                  ///< inverse masses (0 for wall grains)
-    double ri, rj;                  ///< r/I: spin change per unit tangential impulse
-    double lever_i, lever_j;        ///< radii entering the surface velocity (0 without rotation)
-    double wn, wt;                  ///< inverse effective masses, normal and tangential
-    double decay_n, decay_t;        ///< exp(-a W dt/2)
+  /// The pairs inside the cutoff at this step, by film q (structure of arrays: prepare's
+  /// second pass, which holds the exp and log, vectorises): geometry and the exact decay over
+  /// dt/2. dx, dy, dist, radius_i, radius_j are the first pass's, read by the second.
+  struct Films {
+    std::vector<std::uint32_t> k;      ///< index in list_
+    std::vector<double> dx, dy, dist;  ///< r_i - r_j (minimum image) and its length
+    std::vector<double> radius_i, radius_j;
+    std::vector<double> nx, ny;            ///< unit vector from j to i
+    std::vector<double> wi, wj;            ///< inverse masses (0 for wall grains)
+    std::vector<double> spin_i, spin_j;    ///< r/I: spin change per unit tangential impulse
+    std::vector<double> lever_i, lever_j;  ///< radii in the surface velocity (0 without rotation)
+    std::vector<double> mass_n, mass_t;    ///< effective masses 1/W, normal and tangential
+    std::vector<double> decay_n, decay_t;  ///< exp(-a W dt/2)
+    std::size_t count = 0;
+    void resize(std::size_t n);
   };
   void prepare(const Scene& s, double h);
   double sweep(Scene& s, bool forward);
   LubricationParams params_;
   NeighbourList list_;
   std::vector<double> impulse_n_, impulse_t_;
-  std::vector<Film> films_;
+  Films films_;
   double injected_ = 0.0;
 };
 
@@ -87,5 +94,16 @@ struct FilmCoefficients {
   double normal, tangential;
 };
 FilmCoefficients film_coefficients(const LubricationParams& p, double ri, double rj, double gap);
+/// The same for a pair inside the cutoff (gap < (ri + rj)/2), without the test, so that a loop
+/// over films vectorises (engine/exact_math.hpp's log: the same bits in every clone).
+[[gnu::always_inline]] inline FilmCoefficients film_coefficients_inside(const LubricationParams& p,
+                                                                        double ri, double rj,
+                                                                        double gap) {
+  const double dij = 4.0 * ri * rj / (ri + rj);  // 2 d_i d_j / (d_i + d_j)
+  const double film = (gap > 0.0 ? gap : 0.0) + p.delta;
+  const double an = 0.375 * pi * p.viscosity * dij / film;
+  const double log_ratio = log_positive(dij / (2.0 * film));
+  return {an, 0.5 * pi * p.viscosity * (log_ratio > 0.0 ? log_ratio : 0.0)};
+}
 
 }  // namespace densus
