@@ -40,6 +40,7 @@
 #include "engine/contact_forces.hpp"
 #include "engine/fluid_coupling.hpp"
 #include "engine/io/checkpoint.hpp"
+#include "engine/lubrication.hpp"
 #include "engine/preparation.hpp"
 #include "engine/rng.hpp"
 #include "engine/units.hpp"
@@ -129,8 +130,8 @@ Scene tiled(const Scene& s, std::size_t copies) {
     t.forces.torque[k] = s.forces.torque[original[k]];
   }
   t.walls = s.walls;
-  for (auto [from, to] : {std::pair{&s.walls.bottom, &t.walls.bottom},
-                          std::pair{&s.walls.top, &t.walls.top}}) {
+  for (auto [from, to] :
+       {std::pair{&s.walls.bottom, &t.walls.bottom}, std::pair{&s.walls.top, &t.walls.top}}) {
     to->grains.clear();
     to->x_offset.clear();
     to->y_offset.clear();
@@ -196,9 +197,9 @@ struct Segments {
 
 /// `repeats` segments of `steps` steps, each from `start`, dry or (viscosity > 0) with drag,
 /// Archimedes and the campaigns' fluid profile (a solve every 200 steps, memory 10^4), which
-/// starts afresh in each segment.
-Segments time_segments(const Scene& start, const LudingParams& contact, long steps,
-                       int repeats, double viscosity) {
+/// starts afresh in each segment, and with `lubrication` the films of the same viscosity.
+Segments time_segments(const Scene& start, const LudingParams& contact, long steps, int repeats,
+                       double viscosity, bool lubrication = false) {
   Segments out;
   const double np = static_cast<double>(start.particles.size());
   std::size_t contacts = 0, pairs = 0;
@@ -214,6 +215,11 @@ Segments time_segments(const Scene& start, const LudingParams& contact, long ste
       DragParams drag;
       drag.viscosity = viscosity;
       pipeline.fluid = make_fluid_coupling(fluid, drag, s);
+      if (lubrication) {
+        LubricationParams films;
+        films.viscosity = viscosity;
+        pipeline.lubrication = std::make_unique<Lubrication>(films);
+      }
     }
     const auto t0 = std::chrono::steady_clock::now();
     for (long k = 0; k < steps; ++k) {
@@ -242,8 +248,8 @@ Segments time_segments(const Scene& start, const LudingParams& contact, long ste
 /// default mode cannot give them (each build prepares its own, and the cost follows z).
 /// state_hash (of the grains after the first segment) tells whether two builds step the same
 /// bits.
-void replay(const std::string& path, const LudingParams& contact, long particle_steps,
-            int repeats, double skin, double viscosity) {
+void replay(const std::string& path, const LudingParams& contact, long particle_steps, int repeats,
+            double skin, double viscosity, bool lubrication) {
   Scene start;
   if (std::FILE* f = std::fopen(path.c_str(), "r")) {
     std::fclose(f);
@@ -253,17 +259,17 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
     write_checkpoint(path, start, {}, {}, {{"what", "densus_bench --replay state"}});
   }
   if (skin > 0.0) start.neighbours.set_skin(skin);
-  const long steps =
-      std::max<long>(1, particle_steps / static_cast<long>(start.particles.size()));
-  const Segments t = time_segments(start, contact, steps, repeats, viscosity);
-  std::printf("replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
-              "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f "
-              "viscosity=%g steps=%ld "
-              "repeats=%d strain=%.3f state_hash=%016llx\n",
-              path.c_str(), start.particles.size(), *std::min_element(t.ns.begin(), t.ns.end()),
-              median(t.ns), t.contacts_per_particle, t.neighbours_per_particle, t.builds,
-              start.neighbours.skin(), viscosity, steps, repeats, start.strain,
-              static_cast<unsigned long long>(t.hash));
+  const long steps = std::max<long>(1, particle_steps / static_cast<long>(start.particles.size()));
+  const Segments t = time_segments(start, contact, steps, repeats, viscosity, lubrication);
+  std::printf(
+      "replay=%s N=%zu threads=1 ns_per_particle_step_min=%.3f median=%.3f "
+      "contacts_per_particle=%.4f neighbours_per_particle=%.3f builds=%zu skin=%.3f "
+      "viscosity=%g lubrication=%d steps=%ld "
+      "repeats=%d strain=%.3f state_hash=%016llx\n",
+      path.c_str(), start.particles.size(), *std::min_element(t.ns.begin(), t.ns.end()),
+      median(t.ns), t.contacts_per_particle, t.neighbours_per_particle, t.builds,
+      start.neighbours.skin(), viscosity, lubrication ? 1 : 0, steps, repeats, start.strain,
+      static_cast<unsigned long long>(t.hash));
 }
 
 /// The dense row: the N = 1000 cell sheared dry at I = 0.01 for 3 strains (z ~ 2 contacts a
@@ -287,13 +293,14 @@ void dense_row(const LudingParams& contact, long particle_steps, int runs) {
     dry.contacts_per_particle += d.contacts_per_particle / runs;
     wet.contacts_per_particle += w.contacts_per_particle / runs;
   }
-  std::printf("dense N=%zu threads=1 inertial_number=%g viscosity=%g dry_ns_per_particle_step=%.3f "
-              "wet_ns_per_particle_step=%.3f wet_over_dry=%.3f dry_min=%.3f wet_min=%.3f "
-              "contacts_per_particle_dry=%.3f contacts_per_particle_wet=%.3f runs=%d steps=%ld\n",
-              start.particles.size(), shear_rate, viscosity, median(dry.ns), median(wet.ns),
-              median(wet.ns) / median(dry.ns), *std::min_element(dry.ns.begin(), dry.ns.end()),
-              *std::min_element(wet.ns.begin(), wet.ns.end()), dry.contacts_per_particle,
-              wet.contacts_per_particle, runs, steps);
+  std::printf(
+      "dense N=%zu threads=1 inertial_number=%g viscosity=%g dry_ns_per_particle_step=%.3f "
+      "wet_ns_per_particle_step=%.3f wet_over_dry=%.3f dry_min=%.3f wet_min=%.3f "
+      "contacts_per_particle_dry=%.3f contacts_per_particle_wet=%.3f runs=%d steps=%ld\n",
+      start.particles.size(), shear_rate, viscosity, median(dry.ns), median(wet.ns),
+      median(wet.ns) / median(dry.ns), *std::min_element(dry.ns.begin(), dry.ns.end()),
+      *std::min_element(wet.ns.begin(), wet.ns.end()), dry.contacts_per_particle,
+      wet.contacts_per_particle, runs, steps);
   std::fflush(stdout);
 }
 
@@ -304,7 +311,7 @@ int main(int argc, char** argv) {
   std::optional<int> runs_given;
   std::optional<long> particle_steps_given;
   double tile_strain = 0.5;
-  bool dense = true;
+  bool dense = true, lubrication = false;
   std::string replay_path;
   double skin = 0.0;       // 0: the cell's own (0.15)
   double viscosity = 0.0;  // 0: dry
@@ -326,6 +333,8 @@ int main(int argc, char** argv) {
       skin = std::atof(arg.c_str() + 7);
     } else if (arg.rfind("--replay=", 0) == 0) {
       replay_path = arg.substr(9);
+    } else if (arg == "--lubrication") {
+      lubrication = true;
     } else if (arg == "--no-dense") {
       dense = false;
     } else if (arg.rfind("--tile-strain=", 0) == 0) {
@@ -335,7 +344,7 @@ int main(int argc, char** argv) {
                    "usage: densus_bench [--sizes=1000,4000,16000,64000] [--threaded-sizes=64000] "
                    "[--threads=2] [--runs=3] [--particle-steps=4e7] [--tile-strain=0.5] "
                    "[--no-dense] "
-                   "[--replay=FILE [--skin=0.15] [--viscosity=0]]\n"
+                   "[--replay=FILE [--skin=0.15] [--viscosity=0 [--lubrication]]]\n"
                    "  every size runs on 1 thread; the threaded sizes also on --threads, with a "
                    "speedup field (--threaded-sizes= for none); then the dense row, dry and "
                    "wet (--no-dense: none)\n"
@@ -343,14 +352,15 @@ int main(int argc, char** argv) {
                    "--runs segments of --particle-steps each from that state (default 20 of "
                    "1e6), --skin: the neighbour list's skin [d] from the saved state on, "
                    "--viscosity: eta_f > 0 adds drag, Archimedes and the fluid profile (FILE "
-                   "may be a densus_run .state.h5)\n");
+                   "may be a densus_run .state.h5), --lubrication: with the films of that "
+                   "viscosity too\n");
       return 2;
     }
   }
   const LudingParams contact = luding_from_restitution(1e4, 0.9, 0.4);
   if (!replay_path.empty()) {
-    replay(replay_path, contact, particle_steps_given.value_or(1'000'000),
-           runs_given.value_or(20), skin, viscosity);
+    replay(replay_path, contact, particle_steps_given.value_or(1'000'000), runs_given.value_or(20),
+           skin, viscosity, lubrication);
     return 0;
   }
   const int runs = runs_given.value_or(3);
@@ -408,13 +418,14 @@ int main(int argc, char** argv) {
     const double phi = bulk_area / (s.box.lx * gap_sum / samples);
     for (std::size_t t = 0; t < counts.size(); ++t) {
       const std::vector<double>& ns = timing[t].ns;
-      std::printf("N=%zu threads=%d ns_per_particle_step=%.3f contacts_per_particle=%.3f runs=%d "
-                  "min=%.3f max=%.3f steps=%ld neighbours_per_particle=%.3f "
-                  "cpu_ns_per_particle_step=%.3f phi=%.4f gap=%.2f lx=%.2f",
-                  np, counts[t], median(ns), z, runs, *std::min_element(ns.begin(), ns.end()),
-                  *std::max_element(ns.begin(), ns.end()), steps,
-                  static_cast<double>(s.neighbours.size()) / static_cast<double>(np),
-                  median(timing[t].cpu_ns), phi, gap_sum / samples, s.box.lx);
+      std::printf(
+          "N=%zu threads=%d ns_per_particle_step=%.3f contacts_per_particle=%.3f runs=%d "
+          "min=%.3f max=%.3f steps=%ld neighbours_per_particle=%.3f "
+          "cpu_ns_per_particle_step=%.3f phi=%.4f gap=%.2f lx=%.2f",
+          np, counts[t], median(ns), z, runs, *std::min_element(ns.begin(), ns.end()),
+          *std::max_element(ns.begin(), ns.end()), steps,
+          static_cast<double>(s.neighbours.size()) / static_cast<double>(np),
+          median(timing[t].cpu_ns), phi, gap_sum / samples, s.box.lx);
       if (t > 0) std::printf(" speedup=%.3f", median(timing[0].ns) / median(ns));
       std::printf("\n");
     }
