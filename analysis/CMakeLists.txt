@@ -33,6 +33,12 @@ add_test(NAME constants.quick
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh ${QUICK_TIER_RESULTS}/quick/tables
     quick --known-failures=phi_c,collapse)
 set_tests_properties(constants.quick PROPERTIES FIXTURES_REQUIRED quick_tier LABELS quick_tier)
+# partial_tier: make figures RUN=0 on a partly run tier, made from the quick tier's manifests
+# (scripts/check_partial_tier.sh): Fig. 1 left out while its fit lacks points, drawn after.
+add_test(NAME partial_tier
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_partial_tier.sh ${QUICK_TIER_RESULTS}
+    ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(partial_tier PROPERTIES FIXTURES_REQUIRED quick_tier LABELS quick_tier)
 add_test(NAME constants.paper
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_constants.sh
     ${CMAKE_SOURCE_DIR}/results/paper/tables paper)

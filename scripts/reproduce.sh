@@ -84,13 +84,15 @@ done
   > "$tables/points_mu0_all.tsv"
 "$bin/densus_e_independent" --points "$tables/points_mu0_all.tsv" \
   --out "$tables/points_mu0.tsv" --pairs "$tables/e_pairs.tsv" > "$tables/e_independent.log"
-# Fig. 1 (and its dissipation fit) is left out of a partial tier that has none of its points.
+# Fig. 1 (and its dissipation fit) is left out of a partial tier that has fewer of its points
+# than the fit of c J/(J + alpha I^2) needs (2, alpha from the global fit).
 fig1=yes
 rm -f "$tables"/{points_fig1,dissipation,curves_dissipation,config,profile}.tsv \
   "$out"/figures/fig1.{pdf,png}
-if [ -n "$analyse_only" ] && [ -z "$(results_of fig1)" ]; then
+fig1_finished=$(results_of fig1 | wc -l)
+if [ -n "$analyse_only" ] && [ "$fig1_finished" -lt 2 ]; then
   fig1=""
-  echo "reproduce: no Fig. 1 point finished yet: Fig. 1 left out"
+  echo "reproduce: $fig1_finished Fig. 1 point(s) finished, its fit needs 2: Fig. 1 left out"
 else
   "$bin/densus_export" $(results_of fig1) > "$tables/points_fig1.tsv"
 fi
