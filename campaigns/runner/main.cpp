@@ -143,7 +143,7 @@ int dry_run(std::vector<Chain>& chains) {
   }
   std::printf(
       "%d run(s) to start, ~%.3g particle-steps, ~%s of one core (at 20 ns per particle-step "
-      "dry, 50 wet, 120 with lubrication; runs stopping on their error targets take less)\n",
+      "dry, 50 wet, 170 with lubrication; runs stopping on their error targets take less)\n",
       to_run, total, Progress::duration(seconds).c_str());
   return 0;
 }

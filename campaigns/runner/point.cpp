@@ -38,7 +38,7 @@ double estimated_particle_steps(const RunParams& p) {
 }
 
 double ns_per_particle_step(const RunParams& p) {
-  if (p.lubrication) return 120.0;
+  if (p.lubrication) return 170.0;
   return p.I_over_J > 0.0 ? 50.0 : 20.0;
 }
 
