@@ -34,7 +34,7 @@ void Lubrication::Films::resize(std::size_t n) {
 namespace {
 /// Pass 2 of prepare over the films [0, n): their coefficients (PRL Eqs. 2-3), effective masses
 /// and decays over h, from pass 1's geometry and masses. Arithmetic only, on contiguous arrays:
-/// it vectorises (the log and exp of engine/exact_math.hpp: the same bits in every clone).
+/// it vectorises (the log and exp of engine/reproducible_math.hpp: the same bits in every clone).
 DENSUS_SIMD_CLONES void film_decays(
     const LubricationParams params, double h, double rot, std::size_t n,
     const double* __restrict dx, const double* __restrict dy, const double* __restrict dist,

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/exact_math.hpp"
+#include "engine/reproducible_math.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/units.hpp"
 
@@ -95,7 +95,7 @@ struct FilmCoefficients {
 };
 FilmCoefficients film_coefficients(const LubricationParams& p, double ri, double rj, double gap);
 /// The same for a pair inside the cutoff (gap < (ri + rj)/2), without the test, so that a loop
-/// over films vectorises (engine/exact_math.hpp's log: the same bits in every clone).
+/// over films vectorises (engine/reproducible_math.hpp's log: the same bits in every clone).
 [[gnu::always_inline]] inline FilmCoefficients film_coefficients_inside(const LubricationParams& p,
                                                                         double ri, double rj,
                                                                         double gap) {

@@ -4,8 +4,8 @@
 // -ffast-math, and its vector library would give other bits than the scalar one, and other bits
 // again on another vector width. These are the same operations in every SIMD clone and on every
 // machine (the project builds with -ffp-contract=off): the same bits everywhere.
-// Accuracy (tests/unit/test_exact_math.cpp): within 2 ulp of std::exp and std::log over their
-// ranges here.
+// Accuracy (tests/unit/test_reproducible_math.cpp, 6 x 10^5 arguments each): exp within 1 ulp
+// of std::exp, log within 2 ulp of std::log.
 #include <bit>
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-// exp_nonpositive and log_positive (engine/exact_math.hpp) against the C library, in ulp.
+// exp_nonpositive and log_positive (engine/reproducible_math.hpp) against the C library, in ulp.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-#include "engine/exact_math.hpp"
+#include "engine/reproducible_math.hpp"
 
 using densus::exp_nonpositive;
 using densus::log_positive;
@@ -22,7 +22,7 @@ std::int64_t ulps(double a, double b) {
 
 }  // namespace
 
-TEST(ExactMath, ExpWithinTwoUlpOverItsRange) {
+TEST(ReproducibleMath, ExpWithinTwoUlpOverItsRange) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> wide(-708.0, 0.0), narrow(-1.0, 0.0), tiny(-30.0, 0.0);
   std::int64_t worst = 0;
@@ -37,7 +37,7 @@ TEST(ExactMath, ExpWithinTwoUlpOverItsRange) {
   RecordProperty("worst_ulp", static_cast<int>(worst));
 }
 
-TEST(ExactMath, ExpEdges) {
+TEST(ReproducibleMath, ExpEdges) {
   EXPECT_EQ(exp_nonpositive(0.0), 1.0);
   EXPECT_EQ(exp_nonpositive(-0.0), 1.0);
   EXPECT_EQ(exp_nonpositive(-1e-300), 1.0);
@@ -53,7 +53,7 @@ TEST(ExactMath, ExpEdges) {
   }
 }
 
-TEST(ExactMath, LogWithinTwoUlpOverThePositiveNormals) {
+TEST(ReproducibleMath, LogWithinTwoUlpOverThePositiveNormals) {
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> exponent(-307.0, 308.0), near_one(0.5, 2.0),
       ratio(0.1, 20.0);
@@ -73,7 +73,7 @@ TEST(ExactMath, LogWithinTwoUlpOverThePositiveNormals) {
   RecordProperty("worst_ulp", static_cast<int>(worst));
 }
 
-TEST(ExactMath, LogEdges) {
+TEST(ReproducibleMath, LogEdges) {
   EXPECT_EQ(log_positive(1.0), 0.0);
   EXPECT_EQ(log_positive(2.0), std::log(2.0));
   EXPECT_LE(ulps(log_positive(std::nextafter(1.0, 2.0)), std::log(std::nextafter(1.0, 2.0))), 2);
