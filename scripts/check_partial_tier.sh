@@ -12,13 +12,14 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "check_partial_tier: FAIL: $*" >&2; exit 1; }
 
-# Copies the campaign's manifest, every finished row after the first `keep` made pending (the
-# rows keep their paths into the quick tier's results, which are only read).
+# Copies the campaign's manifest (every run of the quick tier finished), the rows after the
+# first `keep` made pending (the rows keep their paths into the quick tier's results, which are
+# only read).
 manifest() {  # campaign keep
   mkdir -p "$tmp/quick/$1/quick"
   awk -F'\t' -v OFS='\t' -v keep="$2" '
     NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; print; next }
-    $col["status"] ~ /^(done|skipped|complete|reused)/ && ++n > keep { $col["status"] = "pending" }
+    ++n > keep { $col["status"] = "pending" }
     { print }' "$quick/$1/quick/manifest.tsv" > "$tmp/quick/$1/quick/manifest.tsv"
 }
 analyse() {

@@ -89,12 +89,13 @@ done
 fig1=yes
 rm -f "$tables"/{points_fig1,dissipation,curves_dissipation,config,profile}.tsv \
   "$out"/figures/fig1.{pdf,png}
-fig1_finished=$(results_of fig1 | wc -l)
+fig1_results=$(results_of fig1)
+fig1_finished=$(printf '%s' "$fig1_results" | grep -c . || true)
 if [ -n "$analyse_only" ] && [ "$fig1_finished" -lt 2 ]; then
   fig1=""
   echo "reproduce: $fig1_finished Fig. 1 point(s) finished, its fit needs 2: Fig. 1 left out"
 else
-  "$bin/densus_export" $(results_of fig1) > "$tables/points_fig1.tsv"
+  "$bin/densus_export" $fig1_results > "$tables/points_fig1.tsv"
 fi
 
 echo "== fits"
@@ -111,7 +112,7 @@ rm -rf "$tables/small_K"
 
 # The Fig. 1 schematic: the configuration and profile of the first Fig. 1 point.
 if [ -n "$fig1" ]; then
-  first=$(results_of fig1 | head -n 1)
+  first=$(printf '%s\n' "$fig1_results" | head -n 1)
   "$bin/densus_snapshot" "${first%.h5}.state.h5" "$first" "$tables"
 fi
 
