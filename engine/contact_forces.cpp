@@ -114,7 +114,8 @@ ContactForces::Tally ContactForces::evaluate_pairs(Scene& s, const LudingParams 
   // about 5 % slower than one fused loop: their gathers do not pay).
   const double lx = box.lx;
   const detail::TouchingPairs pass1 =
-      detail::find_touching(k_begin, k_end, first, second, x, y, radius, lx, history, touching);
+      detail::find_touching(k_begin, k_end, first, second, x, y, nl.reach_squared(p), lx, history,
+                            touching);
   const std::size_t n_contacts = pass1.count;
   const double released = pass1.released;  // sum of xi^2 of the springs forgotten here
   double power = 0.5 * c.kt * released / dt, worst = 0.0;
@@ -164,6 +165,7 @@ void append(std::vector<T>& to, const std::vector<T>& from) {
 template <bool Record>
 double ContactForces::evaluate(Scene& s) {
   Forces& f = s.forces;
+  s.neighbours.reach_squared(s.particles);  // filled here, before the chunks read it
   const NeighbourList& nl = s.neighbours;
   const std::size_t n_pairs = nl.size(), n = s.particles.size();
   touching_.resize(n_pairs);

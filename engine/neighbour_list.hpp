@@ -41,6 +41,10 @@ class NeighbourList {
                std::vector<double> y_built, std::size_t builds);
   std::size_t size() const { return first.size(); }
   std::size_t builds() const { return builds_; }
+  /// (r_i + r_j)^2 of every pair, fixed between builds, so that the contact kernel's pass 1
+  /// loads it instead of gathering two radii. Filled by build(), carried by renumber(), and
+  /// recomputed from p's radii after restore().
+  const double* reach_squared(const Particles& p);
 
   /// Spatial sorting (the caller's job, see advance()): every sort_every_builds builds, a
   /// system of at least sort_min_grains bulk grains is renumbered in cell order
@@ -67,12 +71,13 @@ class NeighbourList {
   double range_;
   std::size_t builds_ = 0;
   std::vector<double> x_built_, y_built_;
+  std::vector<double> reach_squared_;
   // Scratch kept between builds to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_grains_, row_start_;
   /// The rows one thread builds (a cache line of its own: its vectors grow as it builds).
   struct alignas(64) ChunkRows {
     std::vector<std::uint32_t> first, second, row;
-    std::vector<double> history;
+    std::vector<double> history, reach_squared;
   };
   std::vector<ChunkRows> chunk_rows_;
 };

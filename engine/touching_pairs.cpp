@@ -16,7 +16,7 @@ namespace {
                                             const std::uint32_t* __restrict second,
                                             const double* __restrict x,
                                             const double* __restrict y,
-                                            const double* __restrict radius, double lx,
+                                            const double* __restrict reach_squared, double lx,
                                             double* __restrict history,
                                             std::uint32_t* __restrict touching,
                                             std::size_t& count, double& released) {
@@ -27,8 +27,7 @@ namespace {
   // pair straddling the seam (measured).
   const double dx = d > half ? d - lx : (d < -half ? d + lx : d);
   const double dy = y[i] - y[j];
-  const double reach = radius[i] + radius[j];
-  const bool touch = !(dx * dx + dy * dy >= reach * reach);  // a NaN counts as touching
+  const bool touch = !(dx * dx + dy * dy >= reach_squared[k]);  // a NaN counts as touching
   touching[count] = static_cast<std::uint32_t>(k);
   count += touch;
   // history[k] = touch ? history[k] : 0 on the bits, so that an open spring is +0 exactly
@@ -44,12 +43,13 @@ TouchingPairs find_touching_scalar(std::size_t k_begin, std::size_t k_end,
                                    const std::uint32_t* __restrict first,
                                    const std::uint32_t* __restrict second,
                                    const double* __restrict x, const double* __restrict y,
-                                   const double* __restrict radius, double lx,
+                                   const double* __restrict reach_squared, double lx,
                                    double* __restrict history,
                                    std::uint32_t* __restrict touching) {
   TouchingPairs out;
   for (std::size_t k = k_begin; k < k_end; ++k)
-    one_pair(k, first, second, x, y, radius, lx, history, touching, out.count, out.released);
+    one_pair(k, first, second, x, y, reach_squared, lx, history, touching, out.count,
+             out.released);
   return out;
 }
 
@@ -75,7 +75,7 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d gather(__m256i index,
 __attribute__((target("avx512f,avx512vl"))) TouchingPairs find_touching_avx512(
     std::size_t k_begin, std::size_t k_end, const std::uint32_t* __restrict first,
     const std::uint32_t* __restrict second, const double* __restrict x,
-    const double* __restrict y, const double* __restrict radius, double lx,
+    const double* __restrict y, const double* __restrict reach_squared, double lx,
     double* __restrict history, std::uint32_t* __restrict touching) {
   const __m512d half = _mm512_set1_pd(0.5 * lx), minus_half = _mm512_set1_pd(-(0.5 * lx));
   const __m512d period = _mm512_set1_pd(lx), zero = _mm512_setzero_pd();
@@ -91,9 +91,9 @@ __attribute__((target("avx512f,avx512vl"))) TouchingPairs find_touching_avx512(
     const __m512d dx =
         _mm512_mask_add_pd(_mm512_mask_sub_pd(d, above, d, period), below, d, period);
     const __m512d dy = _mm512_sub_pd(gather(i, y), gather(j, y));
-    const __m512d reach = _mm512_add_pd(gather(i, radius), gather(j, radius));
     const __m512d dist2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
-    const __mmask8 touch = _mm512_cmp_pd_mask(dist2, _mm512_mul_pd(reach, reach), _CMP_NGE_UQ);
+    const __mmask8 touch =
+        _mm512_cmp_pd_mask(dist2, _mm512_loadu_pd(reach_squared + k), _CMP_NGE_UQ);
     const __m512d xi = _mm512_loadu_pd(history + k);
     _mm512_storeu_pd(history + k, _mm512_maskz_mov_pd(touch, xi));
     unsigned gone = ~touch & _mm512_cmp_pd_mask(xi, zero, _CMP_NEQ_UQ) & 0xffu;
@@ -110,7 +110,8 @@ __attribute__((target("avx512f,avx512vl"))) TouchingPairs find_touching_avx512(
     out.count += static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
   }
   for (; k < k_end; ++k)
-    one_pair(k, first, second, x, y, radius, lx, history, touching, out.count, out.released);
+    one_pair(k, first, second, x, y, reach_squared, lx, history, touching, out.count,
+             out.released);
   return out;
 }
 #else
@@ -119,10 +120,10 @@ TouchingPairs find_touching_avx512(std::size_t k_begin, std::size_t k_end,
                                    const std::uint32_t* __restrict first,
                                    const std::uint32_t* __restrict second,
                                    const double* __restrict x, const double* __restrict y,
-                                   const double* __restrict radius, double lx,
+                                   const double* __restrict reach_squared, double lx,
                                    double* __restrict history,
                                    std::uint32_t* __restrict touching) {
-  return find_touching_scalar(k_begin, k_end, first, second, x, y, radius, lx, history,
+  return find_touching_scalar(k_begin, k_end, first, second, x, y, reach_squared, lx, history,
                               touching);
 }
 #endif
@@ -130,13 +131,13 @@ TouchingPairs find_touching_avx512(std::size_t k_begin, std::size_t k_end,
 TouchingPairs find_touching(std::size_t k_begin, std::size_t k_end,
                             const std::uint32_t* __restrict first,
                             const std::uint32_t* __restrict second, const double* __restrict x,
-                            const double* __restrict y, const double* __restrict radius,
-                            double lx, double* __restrict history,
-                            std::uint32_t* __restrict touching) {
+                            const double* __restrict y,
+                            const double* __restrict reach_squared, double lx,
+                            double* __restrict history, std::uint32_t* __restrict touching) {
   if (touching_avx512_available())
-    return find_touching_avx512(k_begin, k_end, first, second, x, y, radius, lx, history,
+    return find_touching_avx512(k_begin, k_end, first, second, x, y, reach_squared, lx, history,
                                 touching);
-  return find_touching_scalar(k_begin, k_end, first, second, x, y, radius, lx, history,
+  return find_touching_scalar(k_begin, k_end, first, second, x, y, reach_squared, lx, history,
                               touching);
 }
 

@@ -4,14 +4,15 @@
 // Over the listed pairs [k_begin, k_end): the index of every touching pair, in order, into
 // touching[0, count); the spring of every open pair forgotten (history = +0 on the bits); and
 // the sum of xi^2 of the springs forgotten here, in pair order (their energy kt xi^2/2 is
-// dissipated). A pair touches when !(dx^2 + dy^2 >= (r_i + r_j)^2): a NaN counts as touching,
-// so that the law sees it and the guard stops the run.
+// dissipated). A pair touches when !(dx^2 + dy^2 >= (r_i + r_j)^2), with (r_i + r_j)^2 the
+// pair's reach_squared[k] (NeighbourList::reach_squared): a NaN counts as touching, so that
+// the law sees it and the guard stops the run.
 //
 // Two versions, with the same outputs bit for bit (tests/unit/test_touching_pairs.cpp): the
 // scalar loop, branch-free, and on CPUs with AVX-512 eight pairs at a time (gathers of the
-// grains' positions and radii, a compress-store of the touching indices). GCC does not
-// vectorise the compaction itself. The sum of xi^2 adds, in both, the same nonzero terms in
-// the same order. The pass is load-bound: ~9 loads a pair.
+// grains' positions, a compress-store of the touching indices). GCC does not vectorise the
+// compaction itself. The sum of xi^2 adds, in both, the same nonzero terms in the same order.
+// The pass is load-bound: ~8 loads a pair (the reach loaded per pair, not two radii gathered).
 #include <cstddef>
 #include <cstdint>
 
@@ -22,12 +23,12 @@ struct TouchingPairs {
   double released = 0.0;  ///< sum of xi^2 of the springs forgotten
 };
 
-/// The pairs' grains are first[k], second[k]; positions x, y and radii of the grains; lx the
-/// period along x. Uses the AVX-512 version when the CPU has it.
+/// The pairs' grains are first[k], second[k]; positions x, y of the grains; reach_squared[k]
+/// of the pairs; lx the period along x. Uses the AVX-512 version when the CPU has it.
 TouchingPairs find_touching(std::size_t k_begin, std::size_t k_end,
                             const std::uint32_t* __restrict first,
                             const std::uint32_t* __restrict second, const double* __restrict x,
-                            const double* __restrict y, const double* __restrict radius,
+                            const double* __restrict y, const double* __restrict reach_squared,
                             double lx, double* __restrict history,
                             std::uint32_t* __restrict touching);
 
@@ -36,7 +37,7 @@ TouchingPairs find_touching_scalar(std::size_t k_begin, std::size_t k_end,
                                    const std::uint32_t* __restrict first,
                                    const std::uint32_t* __restrict second,
                                    const double* __restrict x, const double* __restrict y,
-                                   const double* __restrict radius, double lx,
+                                   const double* __restrict reach_squared, double lx,
                                    double* __restrict history,
                                    std::uint32_t* __restrict touching);
 
@@ -47,7 +48,7 @@ TouchingPairs find_touching_avx512(std::size_t k_begin, std::size_t k_end,
                                    const std::uint32_t* __restrict first,
                                    const std::uint32_t* __restrict second,
                                    const double* __restrict x, const double* __restrict y,
-                                   const double* __restrict radius, double lx,
+                                   const double* __restrict reach_squared, double lx,
                                    double* __restrict history,
                                    std::uint32_t* __restrict touching);
 

@@ -110,6 +110,38 @@ TEST(NeighbourList, RenumberFollowsTheGrains) {
     EXPECT_EQ(nl.history[k], p.radius[nl.first[k]] * p.radius[nl.second[k]]);
 }
 
+TEST(NeighbourList, ReachSquaredIsEveryPairsSumOfRadiiSquared) {
+  // Pass 1 of the contact kernel loads (r_i + r_j)^2 per pair: it must be the pair's own after
+  // a build (one thread or two), a renumbering and a restore, to the bit.
+  Rng rng(11);
+  const Box box{20.0};
+  Particles p = random_cell(rng, 300, 20.0, 15.0);
+  auto check = [&](NeighbourList& nl, const char* when) {
+    const double* reach = nl.reach_squared(p);
+    for (std::size_t k = 0; k < nl.size(); ++k) {
+      const double r = p.radius[nl.first[k]] + p.radius[nl.second[k]];
+      ASSERT_EQ(reach[k], r * r) << when << ", pair " << k;
+    }
+  };
+  NeighbourList nl(0.3), threaded(0.3);
+  nl.build(p, box);
+  ASSERT_GT(nl.size(), 300u);
+  check(nl, "build");
+  threaded.build(p, box, 2);
+  check(threaded, "build on 2 threads");
+  const std::vector<std::uint32_t> order = spatial_order(p, box, 1.8);
+  std::vector<std::uint32_t> new_index(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) new_index[i] = static_cast<std::uint32_t>(i);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_index[order[k]] = static_cast<std::uint32_t>(p.bulk_begin + k);
+  p.permute_bulk(order);
+  nl.renumber(new_index);
+  check(nl, "renumber");
+  NeighbourList restored(0.3);
+  restored.restore(nl.first, nl.second, nl.history, nl.x_built(), nl.y_built(), nl.builds());
+  check(restored, "restore");
+}
+
 #include "engine/walls.hpp"
 
 TEST(Walls, GrainsStayInTheBoxAfterManyPeriods) {

@@ -17,7 +17,7 @@ namespace {
 /// Random grains in a period of 10 d, with pairs at every kind of distance: touching, just
 /// apart, exactly at contact, across the seam; springs nonzero on about half the pairs.
 struct PairList {
-  std::vector<double> x, y, radius, history;
+  std::vector<double> x, y, radius, history, reach_squared;
   std::vector<std::uint32_t> first, second;
   double lx = 10.0;
 };
@@ -45,6 +45,7 @@ PairList random_list(std::size_t n_pairs, unsigned seed) {
     l.first.push_back(i);
     l.second.push_back(i + 1);
     l.history.push_back(k % 2 ? xi : 0.0);
+    l.reach_squared.push_back((ri + rj) * (ri + rj));
   }
   return l;
 }
@@ -57,7 +58,7 @@ TEST(TouchingPairs, ScalarFindsExactlyTheOverlappingPairsAndForgetsTheOpenSpring
   std::vector<std::uint32_t> touching(l.first.size());
   const TouchingPairs r = find_touching_scalar(0, l.first.size(), l.first.data(),
                                                l.second.data(), l.x.data(), l.y.data(),
-                                               l.radius.data(), l.lx, l.history.data(),
+                                               l.reach_squared.data(), l.lx, l.history.data(),
                                                touching.data());
   std::size_t count = 0, opened = 0;
   double released = 0.0;
@@ -93,10 +94,10 @@ TEST(TouchingPairs, Avx512GivesTheScalarBitsOnEveryLengthAndOffset) {
     std::vector<std::uint32_t> ta(a.first.size()), tb(b.first.size());
     const TouchingPairs ra =
         find_touching_scalar(begin, end, a.first.data(), a.second.data(), a.x.data(),
-                             a.y.data(), a.radius.data(), a.lx, a.history.data(), ta.data());
+                             a.y.data(), a.reach_squared.data(), a.lx, a.history.data(), ta.data());
     const TouchingPairs rb =
         find_touching_avx512(begin, end, b.first.data(), b.second.data(), b.x.data(),
-                             b.y.data(), b.radius.data(), b.lx, b.history.data(), tb.data());
+                             b.y.data(), b.reach_squared.data(), b.lx, b.history.data(), tb.data());
     ASSERT_EQ(ra.count, rb.count) << "seed " << seed;
     EXPECT_EQ(std::bit_cast<std::uint64_t>(ra.released),
               std::bit_cast<std::uint64_t>(rb.released));
