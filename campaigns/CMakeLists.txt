@@ -14,7 +14,7 @@ target_link_libraries(densus_campaign PRIVATE densus_campaign_lib)
 # the library here, at the end of the top directory, whatever order the directories come in.
 function(densus_link_campaign_tests)
   foreach(test test_campaign_parser test_parser_fuzz test_runner test_interruptions
-          test_determinism)
+          test_determinism test_step_costs)
     if(TARGET ${test})
       target_link_libraries(${test} PRIVATE densus_campaign_lib)
       add_dependencies(${test} densus_campaign densus_run)

@@ -19,8 +19,11 @@ double round_sig(double x) {
 }
 }  // namespace
 
-Chain::Chain(Point point, std::string campaign, std::string dir)
-    : point_(std::move(point)), campaign_(std::move(campaign)), dir_(std::move(dir)) {
+Chain::Chain(Point point, std::string campaign, std::string dir, StepCosts costs)
+    : point_(std::move(point)),
+      campaign_(std::move(campaign)),
+      dir_(std::move(dir)),
+      costs_(costs) {
   if (point_.control == Control::phi_target)
     search_.emplace(point_.phi_target, point_.phi_tolerance, point_.phi_max_runs,
                     point_.params.inertial_number);
@@ -46,7 +49,7 @@ Run Chain::make_run(double inertial_number) {
   r.id = hash_id(identity_text(r.params, keys));
   r.params.output = (std::filesystem::path(dir_) / (r.id + ".h5")).string();
   r.log = (std::filesystem::path(dir_) / (r.id + ".log")).string();
-  r.cost = estimated_seconds(r.params);
+  r.cost = estimated_seconds(r.params, costs_);
   return r;
 }
 

@@ -30,7 +30,8 @@ struct Run {
 
 class Chain {
  public:
-  Chain(Point point, std::string campaign, std::string dir);
+  /// Runs of `point` written to `dir`; their estimated costs at `costs` (step_costs.hpp).
+  Chain(Point point, std::string campaign, std::string dir, StepCosts costs = {});
 
   /// The next run to start, after skipping every run whose result is already there; nullptr
   /// if the chain is running one or is over. The pointer stays valid.
@@ -48,6 +49,7 @@ class Chain {
   const Point& point() const { return point_; }
   const std::string& campaign() const { return campaign_; }
   const std::string& dir() const { return dir_; }
+  const StepCosts& costs() const { return costs_; }
   const std::deque<Run>& runs() const { return runs_; }
   std::string outcome() const;  ///< one line: "done", "converged at I = ... after 3 runs", ...
 
@@ -59,6 +61,7 @@ class Chain {
 
   Point point_;
   std::string campaign_, dir_;
+  StepCosts costs_;
   std::deque<Run> runs_;
   std::optional<PhiSearch> search_;
   const Chain* predecessor_ = nullptr;  ///< continuation: the point whose final state we start from

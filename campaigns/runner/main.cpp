@@ -117,6 +117,7 @@ std::string describe(const Run& r, const Chain& c) {
 
 /// --dry-run: what would run now, with its estimated cost. Writes nothing.
 int dry_run(std::vector<Chain>& chains) {
+  const StepCosts costs = chains.empty() ? StepCosts{} : chains.front().costs();
   double total = 0.0, seconds = 0.0;
   int to_run = 0;
   for (Chain& c : chains) {
@@ -125,7 +126,7 @@ int dry_run(std::vector<Chain>& chains) {
       if (done.status == "skipped") std::printf("reuse  %s\n", describe(done, c).c_str());
     if (!r && c.waiting()) {  // a continuation: starts once the point before it is done
       ++to_run;
-      const double t = estimated_seconds(c.point().params);
+      const double t = estimated_seconds(c.point().params, costs);
       total += estimated_particle_steps(c.point().params);
       seconds += t;
       std::printf("later  %s  %s  ~%s (continues from I=%g)\n", c.campaign().c_str(),
@@ -142,9 +143,9 @@ int dry_run(std::vector<Chain>& chains) {
                 c.point().control == Control::phi_target ? " (first of a phi search)" : "");
   }
   std::printf(
-      "%d run(s) to start, ~%.3g particle-steps, ~%s of one core (at 20 ns per particle-step "
-      "dry, 50 wet, 170 with lubrication; runs stopping on their error targets take less)\n",
-      to_run, total, Progress::duration(seconds).c_str());
+      "%d run(s) to start, ~%.3g particle-steps, ~%s of one core (at %s; runs stopping on "
+      "their error targets take less)\n",
+      to_run, total, Progress::duration(seconds).c_str(), costs.describe().c_str());
   return 0;
 }
 
@@ -206,10 +207,19 @@ std::vector<Chain> load(const Options& o) {
                        (fs::path(o.results) / c.name).string() + ")");
     file_of[c.name] = c.file;
   }
+  // The costs per particle-step measured by every tier's finished runs of these campaigns.
+  std::vector<std::string> result_dirs;
+  for (const Campaign& c : campaigns) {
+    std::error_code ec;
+    for (const auto& tier : fs::directory_iterator(fs::path(o.results) / c.name, ec))
+      result_dirs.push_back(tier.path().string());
+  }
+  const StepCosts costs = measured_step_costs(result_dirs);
   std::vector<Chain> chains;
   for (Point& p : resolve_points(campaigns)) {
     const std::string name = fs::path(p.file).stem().string();
-    chains.emplace_back(std::move(p), name, (fs::path(o.results) / name / o.tier).string());
+    chains.emplace_back(std::move(p), name, (fs::path(o.results) / name / o.tier).string(),
+                        costs);
   }
   link_continuations(chains);
   if (access(o.engine.c_str(), X_OK) != 0)
@@ -240,6 +250,7 @@ int main(int argc, char** argv) {
     for (const std::string& f : o.files)
       title += (title.empty() ? "" : "+") + fs::path(f).stem().string();
     Progress progress(stdout, isatty(fileno(stdout)), title + "/" + o.tier, o.status_every);
+    if (!chains.empty()) progress.event("estimates at " + chains.front().costs().describe());
     const bool complete =
         run_chains(chains, {o.engine, o.jobs, o.order}, progress,
                    [&] { write_manifests(chains); });

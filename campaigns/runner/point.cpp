@@ -37,13 +37,8 @@ double estimated_particle_steps(const RunParams& p) {
   return static_cast<double>(p.n_grains) * sheared_strain(p) / (p.inertial_number * dt);
 }
 
-double ns_per_particle_step(const RunParams& p) {
-  if (p.lubrication) return 170.0;
-  return p.I_over_J > 0.0 ? 50.0 : 20.0;
-}
-
-double estimated_seconds(const RunParams& p) {
-  return estimated_particle_steps(p) * ns_per_particle_step(p) * 1e-9;
+double estimated_seconds(const RunParams& p, const StepCosts& costs) {
+  return estimated_particle_steps(p) * costs.of(p) * 1e-9;
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "campaigns/runner/settings.hpp"
+#include "campaigns/runner/step_costs.hpp"
 #include "engine/io/parameters.hpp"
 
 namespace densus::campaign {
@@ -53,12 +54,8 @@ double sheared_strain(const RunParams& p);
 /// Estimated cost of a run in particle-steps: n_grains x sheared_strain / (I dt) (walls and
 /// the compression of the packing not counted).
 double estimated_particle_steps(const RunParams& p);
-/// The engine's cost per particle-step at N ~ 1000, measured on the 2-core machine of the
-/// README (quiet, densus_run's own figure): dry 20 ns, with drag and the fluid profile 50, with
-/// lubrication films too 170 (the median of the paper tier's first 7 Fig. 1 runs, 149-230 by
-/// their own clocks beside another job; 240 before the films' exp and log were vectorised).
-double ns_per_particle_step(const RunParams& p);
-/// Estimated core-seconds of a run: estimated_particle_steps x ns_per_particle_step.
-double estimated_seconds(const RunParams& p);
+/// Estimated core-seconds of a run: estimated_particle_steps x its kind's cost per
+/// particle-step (step_costs.hpp; by default the README machine's).
+double estimated_seconds(const RunParams& p, const StepCosts& costs = {});
 
 }  // namespace densus::campaign

@@ -1,0 +1,69 @@
+// The runner's cost per particle-step from finished results (campaigns/runner/step_costs.hpp):
+// the median of each kind once it has enough runs, the default otherwise, and nothing taken
+// from incomplete results, states or checkpoints.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "campaigns/runner/point.hpp"
+#include "campaigns/runner/step_costs.hpp"
+#include "engine/io/h5.hpp"
+
+using namespace densus;
+using namespace densus::campaign;
+namespace fs = std::filesystem;
+
+namespace {
+/// A result file as densus_run writes it, as far as the costs read it.
+void write_result(const fs::path& path, double ns, double I_over_J, int lubrication,
+                  bool complete = true) {
+  H5Writer h5(path.string());
+  h5.attr("/", "complete", static_cast<std::int64_t>(complete ? 1 : 0));
+  h5.attr("/run", "particle_steps_per_second", 1e9 / ns);
+  h5.attr("/parameters", "I_over_J", std::to_string(I_over_J));
+  h5.attr("/parameters", "lubrication", std::to_string(lubrication));
+  h5.commit();
+}
+}  // namespace
+
+TEST(StepCosts, MediansOfEachKindFromCompleteResultsOnly) {
+  const fs::path dir = fs::temp_directory_path() / "densus_test_step_costs";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  // wet: 4 runs over two directories, median (14 + 16)/2
+  write_result(dir / "a" / "w1.h5", 12.0, 10.0, 0);
+  write_result(dir / "a" / "w2.h5", 14.0, 100.0, 0);
+  write_result(dir / "b" / "w3.h5", 16.0, 0.1, 0);
+  write_result(dir / "b" / "w4.h5", 40.0, 1000.0, 0);
+  // not results: an incomplete run, a final state and a checkpoint of the same kind
+  write_result(dir / "a" / "w5.h5", 1000.0, 10.0, 0, false);
+  write_result(dir / "a" / "w1.state.h5", 1000.0, 10.0, 0);
+  write_result(dir / "a" / "w6.ckpt.h5", 1000.0, 10.0, 0);
+  // lubricated: 3 runs, median 120
+  write_result(dir / "b" / "l1.h5", 150.0, 10.0, 1);
+  write_result(dir / "b" / "l2.h5", 120.0, 10.0, 1);
+  write_result(dir / "b" / "l3.h5", 100.0, 10.0, 1);
+  // dry: 2 runs, fewer than 3: the default stays
+  write_result(dir / "a" / "d1.h5", 7.0, 0.0, 0);
+  write_result(dir / "a" / "d2.h5", 8.0, 0.0, 0);
+
+  const StepCosts costs = measured_step_costs(
+      {(dir / "a").string(), (dir / "b").string(), (dir / "missing").string()});
+  const StepCosts defaults;
+  EXPECT_EQ(costs.ns[StepCosts::wet], 15.0);
+  EXPECT_EQ(costs.runs[StepCosts::wet], 4);
+  EXPECT_EQ(costs.ns[StepCosts::lubricated], 120.0);
+  EXPECT_EQ(costs.runs[StepCosts::lubricated], 3);
+  EXPECT_EQ(costs.ns[StepCosts::dry], defaults.ns[StepCosts::dry]);
+  EXPECT_EQ(costs.runs[StepCosts::dry], 0);
+  EXPECT_NE(costs.describe().find("median of 4 runs"), std::string::npos) << costs.describe();
+
+  // A run's estimate scales with its kind's cost.
+  RunParams wet;
+  wet.I_over_J = 10.0;
+  EXPECT_DOUBLE_EQ(estimated_seconds(wet, costs) / estimated_seconds(wet),
+                   15.0 / defaults.ns[StepCosts::wet]);
+  fs::remove_all(dir);
+}
