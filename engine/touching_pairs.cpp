@@ -85,12 +85,28 @@ __attribute__((target("avx512f,avx512vl"))) TouchingPairs find_touching_avx512(
   for (; k + 8 <= k_end; k += 8) {
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first + k));
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(second + k));
-    const __m512d d = _mm512_sub_pd(gather(i, x), gather(j, x));
+    // The first grains of eight pairs: the list is sorted by first grain, so they usually lie
+    // within eight consecutive grains (~2 pairs a row): one load and a permutation then,
+    // instead of a gather (the lanes past the last one are masked off, so never read).
+    __m512d x_i, y_i;
+    const std::uint32_t i0 = first[k], span = first[k + 7] - i0;
+    if (span < 8) {
+      const __mmask8 lanes = static_cast<__mmask8>((2u << span) - 1u);
+      // (The zero-masked forms: GCC 12 warns of an undefined source in the plain ones.)
+      const __m512i at =
+          _mm512_maskz_cvtepu32_epi64(0xff, _mm256_sub_epi32(i, _mm256_set1_epi32(i0)));
+      x_i = _mm512_maskz_permutexvar_pd(0xff, at, _mm512_maskz_loadu_pd(lanes, x + i0));
+      y_i = _mm512_maskz_permutexvar_pd(0xff, at, _mm512_maskz_loadu_pd(lanes, y + i0));
+    } else {
+      x_i = gather(i, x);
+      y_i = gather(i, y);
+    }
+    const __m512d d = _mm512_sub_pd(x_i, gather(j, x));
     const __mmask8 above = _mm512_cmp_pd_mask(d, half, _CMP_GT_OQ);
     const __mmask8 below = _mm512_cmp_pd_mask(d, minus_half, _CMP_LT_OQ);
     const __m512d dx =
         _mm512_mask_add_pd(_mm512_mask_sub_pd(d, above, d, period), below, d, period);
-    const __m512d dy = _mm512_sub_pd(gather(i, y), gather(j, y));
+    const __m512d dy = _mm512_sub_pd(y_i, gather(j, y));
     const __m512d dist2 = _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy));
     const __mmask8 touch =
         _mm512_cmp_pd_mask(dist2, _mm512_loadu_pd(reach_squared + k), _CMP_NGE_UQ);

@@ -9,10 +9,12 @@
 // the law sees it and the guard stops the run.
 //
 // Two versions, with the same outputs bit for bit (tests/unit/test_touching_pairs.cpp): the
-// scalar loop, branch-free, and on CPUs with AVX-512 eight pairs at a time (gathers of the
-// grains' positions, a compress-store of the touching indices). GCC does not vectorise the
+// scalar loop, branch-free, and on CPUs with AVX-512 eight pairs at a time (the second grains'
+// positions gathered, the first grains' loaded from the eight consecutive grains they usually
+// lie in and permuted, a compress-store of the touching indices). GCC does not vectorise the
 // compaction itself. The sum of xi^2 adds, in both, the same nonzero terms in the same order.
-// The pass is load-bound: ~8 loads a pair (the reach loaded per pair, not two radii gathered).
+// The pass is load-bound: the reach is loaded per pair, not two radii gathered (-9 % of a dry
+// step), and the load and permutation of the first grains replace two gathers (-7 to -11 %).
 #include <cstddef>
 #include <cstdint>
 

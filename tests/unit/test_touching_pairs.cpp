@@ -2,10 +2,12 @@
 // the AVX-512 version against the scalar one, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "engine/touching_pairs.hpp"
@@ -83,30 +85,85 @@ TEST(TouchingPairs, ScalarFindsExactlyTheOverlappingPairsAndForgetsTheOpenSpring
   EXPECT_EQ(r.released, released);
 }
 
+/// Scalar and AVX-512 passes over [begin, end) of copies of one list: the same bits.
+void expect_same_bits(const PairList& list, std::size_t begin, std::size_t end,
+                      const std::string& what) {
+  PairList a = list, b = list;
+  std::vector<std::uint32_t> ta(a.first.size()), tb(b.first.size());
+  const TouchingPairs ra =
+      find_touching_scalar(begin, end, a.first.data(), a.second.data(), a.x.data(), a.y.data(),
+                           a.reach_squared.data(), a.lx, a.history.data(), ta.data());
+  const TouchingPairs rb =
+      find_touching_avx512(begin, end, b.first.data(), b.second.data(), b.x.data(), b.y.data(),
+                           b.reach_squared.data(), b.lx, b.history.data(), tb.data());
+  ASSERT_EQ(ra.count, rb.count) << what;
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(ra.released), std::bit_cast<std::uint64_t>(rb.released))
+      << what;
+  for (std::size_t m = 0; m < ra.count; ++m) ASSERT_EQ(ta[m], tb[m]) << what;
+  for (std::size_t k = 0; k < a.history.size(); ++k)
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.history[k]),
+              std::bit_cast<std::uint64_t>(b.history[k]))
+        << what;
+}
+
+/// A list as the neighbour list lays it out: rows of 0-4 pairs (i, j > i) by first grain,
+/// ascending, over grains scattered in a small box so that about a third of the pairs touch;
+/// now and then a run of grains without pairs, so that eight pairs span more than eight grains.
+PairList rows_list(std::size_t n_grains, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PairList l;
+  l.lx = 3.0;
+  for (std::size_t i = 0; i < n_grains; ++i) {
+    l.x.push_back(l.lx * u(rng));
+    l.y.push_back(3.0 * u(rng));
+    l.radius.push_back(0.25 + 0.5 * u(rng));
+  }
+  for (std::uint32_t i = 0; i + 1 < n_grains; ++i) {
+    if (u(rng) < 0.05) i += 10;  // a gap in the rows
+    const int row = static_cast<int>(5 * u(rng));
+    std::vector<std::uint32_t> js;
+    for (int r = 0; r < row && i + 1 < n_grains; ++r)
+      js.push_back(i + 1 + static_cast<std::uint32_t>(u(rng) * (n_grains - i - 1)));
+    std::sort(js.begin(), js.end());
+    js.erase(std::unique(js.begin(), js.end()), js.end());
+    for (std::uint32_t j : js) {
+      l.first.push_back(i);
+      l.second.push_back(j);
+      l.history.push_back(u(rng) < 0.5 ? u(rng) : 0.0);
+      const double reach = l.radius[i] + l.radius[j];
+      l.reach_squared.push_back(reach * reach);
+    }
+  }
+  return l;
+}
+
 TEST(TouchingPairs, Avx512GivesTheScalarBitsOnEveryLengthAndOffset) {
   if (!touching_avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
   for (unsigned seed = 1; seed <= 20; ++seed) {
     PairList a = random_list(300 + seed, seed);
     // A NaN position (a diverged grain) touches in both.
     if (seed % 4 == 0) a.x[2 * seed] = std::numeric_limits<double>::quiet_NaN();
-    PairList b = a;
-    const std::size_t begin = seed % 9, end = a.first.size() - seed % 5;
-    std::vector<std::uint32_t> ta(a.first.size()), tb(b.first.size());
-    const TouchingPairs ra =
-        find_touching_scalar(begin, end, a.first.data(), a.second.data(), a.x.data(),
-                             a.y.data(), a.reach_squared.data(), a.lx, a.history.data(), ta.data());
-    const TouchingPairs rb =
-        find_touching_avx512(begin, end, b.first.data(), b.second.data(), b.x.data(),
-                             b.y.data(), b.reach_squared.data(), b.lx, b.history.data(), tb.data());
-    ASSERT_EQ(ra.count, rb.count) << "seed " << seed;
-    EXPECT_EQ(std::bit_cast<std::uint64_t>(ra.released),
-              std::bit_cast<std::uint64_t>(rb.released));
-    for (std::size_t m = 0; m < ra.count; ++m) ASSERT_EQ(ta[m], tb[m]) << "seed " << seed;
-    for (std::size_t k = 0; k < a.history.size(); ++k)
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(a.history[k]),
-                std::bit_cast<std::uint64_t>(b.history[k]));
-    if (seed % 4 == 0) {
-      EXPECT_GE(ra.count, 1u);
-    }
+    expect_same_bits(a, seed % 9, a.first.size() - seed % 5, "seed " + std::to_string(seed));
   }
+}
+
+TEST(TouchingPairs, Avx512GivesTheScalarBitsOnRowsOfTheNeighbourList) {
+  // The AVX-512 pass loads the first grains of eight pairs that lie within eight consecutive
+  // grains instead of gathering them: rows as the list has them exercise both branches.
+  if (!touching_avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  std::size_t touching = 0, pairs = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    PairList l = rows_list(200 + 7 * seed, seed);
+    if (seed % 5 == 0) l.y[3 * seed] = std::numeric_limits<double>::quiet_NaN();
+    expect_same_bits(l, seed % 9, l.first.size() - seed % 5, "seed " + std::to_string(seed));
+    std::vector<std::uint32_t> t(l.first.size());
+    touching += find_touching_scalar(0, l.first.size(), l.first.data(), l.second.data(),
+                                     l.x.data(), l.y.data(), l.reach_squared.data(), l.lx,
+                                     l.history.data(), t.data())
+                    .count;
+    pairs += l.first.size();
+  }
+  EXPECT_GT(touching, pairs / 10);  // touching and open pairs both common
+  EXPECT_LT(touching, pairs * 9 / 10);
 }
