@@ -86,15 +86,17 @@ __attribute__((target("avx512f,avx512vl"))) TouchingPairs find_touching_avx512(
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(first + k));
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(second + k));
     // The first grains of eight pairs: the list is sorted by first grain, so they usually lie
-    // within eight consecutive grains (~2 pairs a row): one load and a permutation then,
-    // instead of a gather (the lanes past the last one are masked off, so never read).
+    // within eight grains from the first one (~2 pairs a row): then one load and a permutation
+    // instead of a gather. Every lane is checked to lie in [first[k], first[k + 7]], which the
+    // masked load reads (a range out of order takes the gathers).
     __m512d x_i, y_i;
     const std::uint32_t i0 = first[k], span = first[k + 7] - i0;
-    if (span < 8) {
-      const __mmask8 lanes = static_cast<__mmask8>((2u << span) - 1u);
+    const __m256i rel = _mm256_sub_epi32(i, _mm256_set1_epi32(static_cast<int>(i0)));
+    if (span < 8 &&
+        _mm256_cmple_epu32_mask(rel, _mm256_set1_epi32(static_cast<int>(span))) == 0xff) {
+      const __mmask8 lanes = static_cast<__mmask8>((2u << span) - 1u);  // grains i0..i0+span
       // (The zero-masked forms: GCC 12 warns of an undefined source in the plain ones.)
-      const __m512i at =
-          _mm512_maskz_cvtepu32_epi64(0xff, _mm256_sub_epi32(i, _mm256_set1_epi32(i0)));
+      const __m512i at = _mm512_maskz_cvtepu32_epi64(0xff, rel);
       x_i = _mm512_maskz_permutexvar_pd(0xff, at, _mm512_maskz_loadu_pd(lanes, x + i0));
       y_i = _mm512_maskz_permutexvar_pd(0xff, at, _mm512_maskz_loadu_pd(lanes, y + i0));
     } else {

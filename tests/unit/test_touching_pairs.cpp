@@ -150,12 +150,20 @@ TEST(TouchingPairs, Avx512GivesTheScalarBitsOnEveryLengthAndOffset) {
 
 TEST(TouchingPairs, Avx512GivesTheScalarBitsOnRowsOfTheNeighbourList) {
   // The AVX-512 pass loads the first grains of eight pairs that lie within eight consecutive
-  // grains instead of gathering them: rows as the list has them exercise both branches.
+  // grains instead of gathering them: rows as the list has them exercise both branches, and
+  // pairs out of order that the lane-by-lane check must send to the gathers.
   if (!touching_avx512_available()) GTEST_SKIP() << "no AVX-512 on this CPU";
   std::size_t touching = 0, pairs = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     PairList l = rows_list(200 + 7 * seed, seed);
     if (seed % 5 == 0) l.y[3 * seed] = std::numeric_limits<double>::quiet_NaN();
+    if (seed % 3 == 0) {  // not the list's order: pairs swapped with one 50 places on, so
+      // that eight pairs can start and end in one row with a far grain between
+      for (std::size_t a = 10; a + 50 < l.first.size(); a += 37) {
+        for (auto* v : {&l.first, &l.second}) std::swap((*v)[a], (*v)[a + 50]);
+        for (auto* v : {&l.history, &l.reach_squared}) std::swap((*v)[a], (*v)[a + 50]);
+      }
+    }
     expect_same_bits(l, seed % 9, l.first.size() - seed % 5, "seed " + std::to_string(seed));
     std::vector<std::uint32_t> t(l.first.size());
     touching += find_touching_scalar(0, l.first.size(), l.first.data(), l.second.data(),
