@@ -26,7 +26,7 @@ Chain::Chain(Point point, std::string campaign, std::string dir, StepCosts costs
       costs_(costs) {
   if (point_.control == Control::phi_target)
     search_.emplace(point_.phi_target, point_.phi_tolerance, point_.phi_max_runs,
-                    point_.params.inertial_number);
+                    point_.params.inertial_number, point_.phi_slope);
 }
 
 Run Chain::make_run(double inertial_number) {

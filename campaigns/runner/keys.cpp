@@ -15,6 +15,8 @@ const std::vector<RunnerKey>& runner_keys() {
       {"replicates", KeyType::integer, false, "runs with seeds seed, seed+1, ..."},
       {"phi_tolerance", KeyType::real, false, "phi search stops when |phi - target| <= this"},
       {"phi_max_runs", KeyType::integer, false, "phi search gives up after this many runs"},
+      {"phi_slope", KeyType::real, false,
+       "phi search: dphi/d ln I (< 0) assumed by its first step (default -0.02)"},
       {"continuation", KeyType::text, true,
        "\"higher_I\": each point of a grid starts from the final state of the grid's point at "
        "the next higher I (same seed and other settings); \"fresh\" (default): from a new "

@@ -5,8 +5,8 @@
 
 namespace densus::campaign {
 
-PhiSearch::PhiSearch(double target, double tolerance, int max_runs, double start)
-    : target_(target), tolerance_(tolerance), max_runs_(max_runs), start_(start) {}
+PhiSearch::PhiSearch(double target, double tolerance, int max_runs, double start, double slope)
+    : target_(target), tolerance_(tolerance), max_runs_(max_runs), start_(start), slope_(slope) {}
 
 bool PhiSearch::converged() const {
   return !iterates_.empty() && std::abs(iterates_.back().phi - target_) <= tolerance_;
@@ -20,7 +20,7 @@ std::optional<double> PhiSearch::next() const {
   if (iterates_.empty()) return start_;
   if (converged() || static_cast<int>(iterates_.size()) >= max_runs_) return std::nullopt;
   const PhiIterate& b = iterates_.back();
-  double slope = assumed_slope;
+  double slope = slope_;
   if (iterates_.size() >= 2) {
     const PhiIterate& a = iterates_[iterates_.size() - 2];
     const double dx = std::log(b.inertial_number) - std::log(a.inertial_number);

@@ -2,8 +2,8 @@
 // Finding the I that gives a target phi at fixed I/J (Fig. 1 at phi ~ 0.78): a secant search on
 // x = ln I over measured results, one run per iterate. phi falls as I grows (phi = phi_c -
 // b sqrt(K), K = J + alpha I^2), so:
-//   - first step: Newton with an assumed slope dphi/dlnI = -0.02 (phi_c - phi ~ 0.03 and
-//     d ln sqrt(K) / d ln I between 1/2 and 1);
+//   - first step: Newton with an assumed slope dphi/dlnI, by default -0.02 (phi_c - phi ~ 0.03
+//     and d ln sqrt(K) / d ln I between 1/2 and 1; a campaign may give its own, phi_slope);
 //   - then the secant through the last two iterates, falling back to the assumed slope when
 //     noise makes the measured slope non-negative;
 //   - each step is capped at a factor 10 in I, and I stays in [1e-4, 1].
@@ -20,7 +20,9 @@ struct PhiIterate {
 
 class PhiSearch {
  public:
-  PhiSearch(double target, double tolerance, int max_runs, double start);
+  /// slope: the assumed dphi/d ln I (< 0) of the first step and of the fallback.
+  PhiSearch(double target, double tolerance, int max_runs, double start,
+            double slope = assumed_slope);
 
   /// The I of the next run, or nullopt when the search is over.
   std::optional<double> next() const;
@@ -37,7 +39,7 @@ class PhiSearch {
  private:
   double target_, tolerance_;
   int max_runs_;
-  double start_;
+  double start_, slope_;
   std::vector<PhiIterate> iterates_;
 };
 

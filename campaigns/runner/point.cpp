@@ -137,6 +137,9 @@ class Resolver {
         return bad("continuation", "only a [[grids]] entry has points to continue from");
     }
     pt.phi_tolerance = number(s, "phi_tolerance", pt.phi_tolerance);
+    pt.phi_slope = number(s, "phi_slope", pt.phi_slope);
+    if (!(pt.phi_slope < 0.0 && pt.phi_slope > -1.0))
+      return bad("phi_slope", "must lie in (-1, 0): phi falls as I grows");
     const double max_search = number(s, "phi_max_runs", pt.phi_max_runs);
     const double replicates_given = number(s, "replicates", 1);
     if (!(pt.phi_tolerance > 0.0)) return bad("phi_tolerance", "must be > 0");

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "campaigns/runner/phi_search.hpp"
 #include "campaigns/runner/settings.hpp"
 #include "campaigns/runner/step_costs.hpp"
 #include "engine/io/parameters.hpp"
@@ -25,6 +26,7 @@ struct Point {
   double phi_target = 0.0;  ///< Control::phi_target only
   double phi_tolerance = 0.005;
   int phi_max_runs = 6;
+  double phi_slope = PhiSearch::assumed_slope;  ///< dphi/d ln I of the first step
   int replicate = 0;                    ///< 0, 1, ...: seed = the point's seed + replicate
   /// continuation = "higher_I": starts from the final state of the point of the same
   /// [[grids]] entry, seed and settings at the next higher I (link_continuations).

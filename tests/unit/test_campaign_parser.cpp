@@ -142,6 +142,9 @@ TEST(BadInput, OutOfRangeValues) {
   EXPECT_NE(point("I_over_J = 1\nphi_target = 0\n").find("'phi_target': must lie in (0, 1)"),
             std::string::npos);
   EXPECT_NE(point("I_over_J = 1\nK = -1\n").find(":8: 'K': must be > 0"), std::string::npos);
+  EXPECT_NE(point("I_over_J = 1\nphi_target = 0.78\nphi_slope = 0.02\n")
+                .find(":9: 'phi_slope': must lie in (-1, 0)"),
+            std::string::npos);
   EXPECT_NE(point("I_over_J = 1\nK = 100\n").find("'K': gives I ="), std::string::npos);
   EXPECT_NE(
       point("I_over_J = 1\ninertial_number = 0.1\nn_grains = 8\n").find(":9: 'n_grains': must be"),
@@ -313,6 +316,24 @@ TEST(PhiSearch, ToleratesNoiseAndAWrongSlope) {
   const double next = *t.next();
   EXPECT_LT(next, 0.02);  // phi too low: I must go down
   EXPECT_NEAR(std::log(0.02 / next), 0.005 / 0.02, 1e-9);
+}
+
+TEST(PhiSearch, AGivenFirstSlopeSavesARunWhereTheDefaultOvershoots) {
+  // A steep branch, dphi/d ln I ~ -0.04 near the target (as Fig. 1's inertial end measures):
+  // the default -0.02 steps twice too far, the campaign's phi_slope = -0.04 lands at once.
+  auto steep = [](double I) { return 0.83 - 0.4 * I; };  // dphi/d ln I = -0.4 I = -0.04 at 0.1
+  PhiSearch by_default(0.78, 0.002, 8, 0.09), given(0.78, 0.002, 8, 0.09, -0.04);
+  for (PhiSearch* s : {&by_default, &given})
+    while (auto I = s->next()) s->record(*I, steep(*I));
+  EXPECT_TRUE(by_default.converged());
+  EXPECT_TRUE(given.converged());
+  EXPECT_EQ(given.iterates().size(), 2u);
+  EXPECT_GT(by_default.iterates().size(), given.iterates().size());
+  // the fallback, when noise makes the measured slope non-negative, is the given slope too
+  PhiSearch t(0.78, 0.001, 5, 0.01, -0.04);
+  t.record(0.01, 0.770);
+  t.record(0.02, 0.775);
+  EXPECT_NEAR(std::log(0.02 / *t.next()), 0.005 / 0.04, 1e-9);
 }
 
 TEST(PhiSearch, StopsAfterMaxRunsAndAtTheBounds) {
