@@ -62,7 +62,8 @@ class NeighbourList {
   /// list's order), their history and the build positions move with their grains.
   void renumber(const std::vector<std::uint32_t>& new_index);
 
-  // The pairs, grouped by first index (ascending); history[k] belongs to pair k.
+  // The pairs, grouped by first index (ascending); history[k] belongs to pair k. Change the
+  // pairs only through build(), restore() and renumber(): reach_squared() follows those.
   std::vector<std::uint32_t> first, second;
   std::vector<double> history;
 
