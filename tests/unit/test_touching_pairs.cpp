@@ -85,8 +85,9 @@ TEST(TouchingPairs, ScalarFindsExactlyTheOverlappingPairsAndForgetsTheOpenSpring
   EXPECT_EQ(r.released, released);
 }
 
-/// Scalar and AVX-512 passes over [begin, end) of copies of one list: the same bits.
-void expect_same_bits(const PairList& list, std::size_t begin, std::size_t end,
+/// Scalar and AVX-512 passes over [begin, end) of copies of one list: the same bits. Returns
+/// the number of touching pairs.
+std::size_t expect_same_bits(const PairList& list, std::size_t begin, std::size_t end,
                       const std::string& what) {
   PairList a = list, b = list;
   std::vector<std::uint32_t> ta(a.first.size()), tb(b.first.size());
@@ -96,14 +97,22 @@ void expect_same_bits(const PairList& list, std::size_t begin, std::size_t end,
   const TouchingPairs rb =
       find_touching_avx512(begin, end, b.first.data(), b.second.data(), b.x.data(), b.y.data(),
                            b.reach_squared.data(), b.lx, b.history.data(), tb.data());
-  ASSERT_EQ(ra.count, rb.count) << what;
+  EXPECT_EQ(ra.count, rb.count) << what;
+  if (ra.count != rb.count) return ra.count;
   EXPECT_EQ(std::bit_cast<std::uint64_t>(ra.released), std::bit_cast<std::uint64_t>(rb.released))
       << what;
-  for (std::size_t m = 0; m < ra.count; ++m) ASSERT_EQ(ta[m], tb[m]) << what;
+  // (The first difference only: one message, not one per pair.)
+  for (std::size_t m = 0; m < ra.count; ++m)
+    if (ta[m] != tb[m]) {
+      ADD_FAILURE() << what << ": touching[" << m << "] " << ta[m] << " against " << tb[m];
+      break;
+    }
   for (std::size_t k = 0; k < a.history.size(); ++k)
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(a.history[k]),
-              std::bit_cast<std::uint64_t>(b.history[k]))
-        << what;
+    if (std::bit_cast<std::uint64_t>(a.history[k]) != std::bit_cast<std::uint64_t>(b.history[k])) {
+      ADD_FAILURE() << what << ": history of pair " << k << " differs";
+      break;
+    }
+  return ra.count;
 }
 
 /// A list as the neighbour list lays it out: rows of 0-4 pairs (i, j > i) by first grain,
@@ -144,7 +153,11 @@ TEST(TouchingPairs, Avx512GivesTheScalarBitsOnEveryLengthAndOffset) {
     PairList a = random_list(300 + seed, seed);
     // A NaN position (a diverged grain) touches in both.
     if (seed % 4 == 0) a.x[2 * seed] = std::numeric_limits<double>::quiet_NaN();
-    expect_same_bits(a, seed % 9, a.first.size() - seed % 5, "seed " + std::to_string(seed));
+    const std::size_t count =
+        expect_same_bits(a, seed % 9, a.first.size() - seed % 5, "seed " + std::to_string(seed));
+    if (seed % 4 == 0) {
+      EXPECT_GE(count, 1u);
+    }
   }
 }
 
@@ -164,12 +177,8 @@ TEST(TouchingPairs, Avx512GivesTheScalarBitsOnRowsOfTheNeighbourList) {
         for (auto* v : {&l.history, &l.reach_squared}) std::swap((*v)[a], (*v)[a + 50]);
       }
     }
-    expect_same_bits(l, seed % 9, l.first.size() - seed % 5, "seed " + std::to_string(seed));
-    std::vector<std::uint32_t> t(l.first.size());
-    touching += find_touching_scalar(0, l.first.size(), l.first.data(), l.second.data(),
-                                     l.x.data(), l.y.data(), l.reach_squared.data(), l.lx,
-                                     l.history.data(), t.data())
-                    .count;
+    touching +=
+        expect_same_bits(l, seed % 9, l.first.size() - seed % 5, "seed " + std::to_string(seed));
     pairs += l.first.size();
   }
   EXPECT_GT(touching, pairs / 10);  // touching and open pairs both common
