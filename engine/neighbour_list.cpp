@@ -68,14 +68,12 @@ struct BuildInput {
   const double* old_history;
 };
 
-/// Appends the rows of the grains [begin, end) to (first, second, history, reach_squared):
-/// every listable j > i closer than the cut, ascending, its spring carried over from the old
-/// list. (A branch-free version of the candidate loop ran more instructions and ~25 % slower
+/// Appends the rows of the grains [begin, end) to (first, second, history): every listable
+/// j > i closer than the cut, ascending, its spring carried over from the old list. (A branch-free version of the candidate loop ran more instructions and ~25 % slower
 /// at N = 1000.)
 void add_rows(const BuildInput& in, std::size_t begin, std::size_t end,
               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& second,
-              std::vector<double>& history, std::vector<double>& reach_squared,
-              std::vector<std::uint32_t>& row) {
+              std::vector<double>& history, std::vector<std::uint32_t>& row) {
   const Particles& p = in.p;
   const int ncx = in.ncx, ncy = in.ncy;
   for (std::size_t i = begin; i < end; ++i) {
@@ -105,8 +103,6 @@ void add_rows(const BuildInput& in, std::size_t begin, std::size_t end,
       first.push_back(static_cast<std::uint32_t>(i));
       second.push_back(j);
       history.push_back(xi);
-      const double reach = p.radius[i] + p.radius[j];
-      reach_squared.push_back(reach * reach);
     }
   }
 }
@@ -156,10 +152,10 @@ void NeighbourList::build(const Particles& p, const Box& box, int threads) {
   first.clear();
   second.clear();
   history.clear();
-  reach_squared_.clear();
+  reach_squared_.clear();  // recomputed from the radii on first use
   if (threads <= 1) {
     std::vector<std::uint32_t> row;
-    add_rows(in, 0, n, first, second, history, reach_squared_, row);
+    add_rows(in, 0, n, first, second, history, row);
   } else {
     // Each chunk of grains builds its rows apart; the rows are then laid end to end in chunk
     // order: the same list as one thread builds.
@@ -174,10 +170,9 @@ void NeighbourList::build(const Particles& p, const Box& box, int threads) {
         r.first.clear();
         r.second.clear();
         r.history.clear();
-        r.reach_squared.clear();
         const int k = static_cast<int>(c);
         add_rows(in, chunk_begin(n, threads, k), chunk_begin(n, threads, k + 1), r.first,
-                 r.second, r.history, r.reach_squared, r.row);
+                 r.second, r.history, r.row);
       }
 #pragma omp single
       {
@@ -185,7 +180,6 @@ void NeighbourList::build(const Particles& p, const Box& box, int threads) {
         first.resize(offset[t]);
         second.resize(offset[t]);
         history.resize(offset[t]);
-        reach_squared_.resize(offset[t]);
       }
 #pragma omp for schedule(static, 1)
       for (std::size_t c = 0; c < t; ++c) {
@@ -193,8 +187,6 @@ void NeighbourList::build(const Particles& p, const Box& box, int threads) {
         std::copy(r.first.begin(), r.first.end(), first.begin() + offset[c]);
         std::copy(r.second.begin(), r.second.end(), second.begin() + offset[c]);
         std::copy(r.history.begin(), r.history.end(), history.begin() + offset[c]);
-        std::copy(r.reach_squared.begin(), r.reach_squared.end(),
-                  reach_squared_.begin() + offset[c]);
       }
     }
   }
@@ -239,15 +231,13 @@ void NeighbourList::renumber(const std::vector<std::uint32_t>& new_index) {
   std::sort(by_key.begin(), by_key.end(),
             [&](std::uint32_t u, std::uint32_t v) { return key[u] < key[v]; });
   const std::vector<double> old_history = std::move(history);
-  const std::vector<double> old_reach = std::move(reach_squared_);
   history.resize(m);
-  reach_squared_.resize(old_reach.size() == m ? m : 0);  // else recomputed on first use
+  reach_squared_.clear();  // recomputed from the radii on first use
   for (std::size_t q = 0; q < m; ++q) {
     const std::uint32_t k = by_key[q];
     first[q] = static_cast<std::uint32_t>(key[k] >> 32);
     second[q] = static_cast<std::uint32_t>(key[k] & 0xffffffffu);
     history[q] = old_history[k];
-    if (!reach_squared_.empty()) reach_squared_[q] = old_reach[k];
   }
   for (std::vector<double>* v : {&x_built_, &y_built_}) {
     if (v->size() != new_index.size()) continue;  // never built: nothing to follow

@@ -42,8 +42,8 @@ class NeighbourList {
   std::size_t size() const { return first.size(); }
   std::size_t builds() const { return builds_; }
   /// (r_i + r_j)^2 of every pair, fixed between builds, so that the contact kernel's pass 1
-  /// loads it instead of gathering two radii. Filled by build(), carried by renumber(), and
-  /// recomputed from p's radii after restore().
+  /// loads it instead of gathering two radii. Derived from p's radii on the first call after
+  /// build(), restore() or renumber(), which drop it (one pass over the pairs a build).
   const double* reach_squared(const Particles& p);
 
   /// Spatial sorting (the caller's job, see advance()): every sort_every_builds builds, a
@@ -78,7 +78,7 @@ class NeighbourList {
   /// The rows one thread builds (a cache line of its own: its vectors grow as it builds).
   struct alignas(64) ChunkRows {
     std::vector<std::uint32_t> first, second, row;
-    std::vector<double> history, reach_squared;
+    std::vector<double> history;
   };
   std::vector<ChunkRows> chunk_rows_;
 };
