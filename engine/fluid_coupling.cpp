@@ -50,10 +50,10 @@ std::map<std::string, std::vector<double>> FluidCoupling::state() const {
   // The rate of the last sync_walls, which saw the predicted top wall velocity: not what a
   // sync on the restored walls would give.
   out["dilation"] = {follow_dilation_ ? 1.0 : 0.0, dilation_rate_};
-  std::vector<double>& held = out["held"];  // t, u, impulse of every grain; empty if none
-  if (has_held_)
-    for (const auto* v : {&held_.t, &held_.u, &held_.impulse})
-      held.insert(held.end(), v->begin(), v->end());
+  std::vector<double>& deposits = out["deposits"];  // slab, then the sums, of every grain
+  deposits.assign(deposits_.slab.begin(), deposits_.slab.end());
+  for (const std::vector<double>* v : deposits_.sums())
+    deposits.insert(deposits.end(), v->begin(), v->end());
   return out;
 }
 
@@ -73,28 +73,36 @@ void FluidCoupling::restore(const std::map<std::string, std::vector<double>>& st
   steps_since_refresh_ = static_cast<int>(meta->second[0]);
   capped_ = static_cast<int>(meta->second[1]);
   h_ = -1.0;  // kick coefficients follow from the c_i at the next kick
-  has_held_ = false;
   sync_walls(s);
   if (const auto d = state.find("dilation"); d != state.end() && d->second.size() == 2) {
     follow_dilation_ = d->second[0] != 0.0;
     dilation_rate_ = d->second[1];
   }
-  const auto held = state.find("held");  // absent in checkpoints that predate held deposits
-  held_inv_dt_ = 1.0 / s.dt;
   const std::size_t n = grain_.c.size();
-  if (held != state.end() && !held->second.empty()) {
+  deposits_.clear(n);
+  if (const auto d = state.find("deposits"); d != state.end()) {
+    if (d->second.size() != 8 * n)
+      throw std::invalid_argument("FluidCoupling::restore: deposits of another cell");
+    const double* q = d->second.data();
+    for (std::size_t a = 0; a < n; ++a) deposits_.slab[a] = static_cast<int>(q[a]);
+    for (std::vector<double>* v : deposits_.sums()) {
+      q += n;
+      v->assign(q, q + n);
+    }
+  }
+  // Checkpoints written before the grains' sums held the last closing kick's deposits instead
+  // (t, u, impulse of every grain): made here, as that version made them.
+  if (const auto held = state.find("held"); held != state.end() && !held->second.empty()) {
     if (held->second.size() != 3 * n)
       throw std::invalid_argument("FluidCoupling::restore: held deposits of another cell");
     const double* h = held->second.data();
-    held_.t.assign(h, h + n);
-    held_.u.assign(h + n, h + 2 * n);
-    held_.impulse.assign(h + 2 * n, h + 3 * n);
-    has_held_ = true;
+    for (std::size_t a = 0; a < n; ++a)
+      profile_.deposit_at_height(h[a], h[2 * n + a] / s.dt, 0.5 * grain_.c[a], h[n + a]);
   }
 }
 
 void FluidCoupling::reset_to_couette() {
-  has_held_ = false;
+  deposits_.clear(grain_.c.size());
   profile_.reset_to_couette();
   cache_profile();
 }
@@ -108,7 +116,6 @@ void FluidCoupling::cache_profile() {
 }
 
 void FluidCoupling::refresh(const Scene& s) {
-  flush_held();  // made with the c_i of their kick
   const Particles& p = s.particles;
   if (p.bulk_begin != first_ || p.bulk_end != last_)
     throw std::logic_error("FluidCoupling: the bulk grains changed after construction");
@@ -155,6 +162,7 @@ void FluidCoupling::refresh(const Scene& s) {
   capped_ = band_mean(area, phi_);  // capped_slabs() counts the area fraction's slabs
   const std::vector<double>& phi_factor = spheres ? phi_sphere : phi_;
   grain_.resize(last_ - first_);
+  if (deposits_.slab.size() != last_ - first_) deposits_.clear(last_ - first_);
   for (std::size_t i = first_; i < last_; ++i)
     grain_.c[i - first_] =
         drag_coefficient(drag_, 2.0 * p.radius[i], phi_factor[profile_.slab_of(p.y[i])]);
@@ -162,12 +170,25 @@ void FluidCoupling::refresh(const Scene& s) {
   steps_since_refresh_ = 0;
 }
 
-void FluidCoupling::flush_held() {
-  if (!has_held_) return;
-  const KickRecord& r = held_;
-  for (std::size_t a = 0; a < r.t.size(); ++a)
-    profile_.deposit_at_height(r.t[a], r.impulse[a] * held_inv_dt_, 0.5 * grain_.c[a], r.u[a]);
-  has_held_ = false;
+void FluidCoupling::deposit_grain(std::size_t a) {
+  GrainDeposits& d = deposits_;
+  if (d.slab[a] < 0) return;
+  profile_.deposit_moments(d.slab[a], {d.force[a], d.force_frac[a], d.drag_u[a], d.drag_u_frac[a],
+                                       d.drag[a], d.drag_frac[a], d.drag_frac2[a]});
+  for (std::vector<double>* v : d.sums()) (*v)[a] = 0.0;
+}
+
+void FluidCoupling::GrainDeposits::clear(std::size_t n) {
+  slab.assign(n, -1);
+  for (std::vector<double>* v : sums()) v->assign(n, 0.0);
+}
+
+std::vector<std::vector<double>*> FluidCoupling::GrainDeposits::sums() {
+  return {&force, &force_frac, &drag_u, &drag_u_frac, &drag, &drag_frac, &drag_frac2};
+}
+
+std::vector<const std::vector<double>*> FluidCoupling::GrainDeposits::sums() const {
+  return {&force, &force_frac, &drag_u, &drag_u_frac, &drag, &drag_frac, &drag_frac2};
 }
 
 void FluidCoupling::GrainKicks::resize(std::size_t n) {
@@ -257,8 +278,9 @@ struct LedgerSums {
 /// the end: a sum in grain order is a chain of dependent additions (~4 cycles a grain), these
 /// vectorise. The lanes are explicit, so every machine adds in the same order: the same bits
 /// whatever its vector width. (The ledger only: nothing of the trajectory reads it.)
-LedgerSums ledger_sums(std::size_t n, const double* __restrict dissipated,
-                       const double* __restrict impulse, const double* __restrict u) {
+DENSUS_SIMD_CLONES LedgerSums ledger_sums(std::size_t n, const double* __restrict dissipated,
+                                          const double* __restrict impulse,
+                                          const double* __restrict u) {
   constexpr std::size_t kLanes = 8;
   double d[kLanes] = {}, j[kLanes] = {}, w[kLanes] = {};
   std::size_t a = 0;
@@ -280,6 +302,45 @@ LedgerSums ledger_sums(std::size_t n, const double* __restrict dissipated,
     sums.work += w[l];
   }
   return sums;
+}
+
+/// The grains' deposits (FluidCoupling::GrainDeposits) as restrict pointers for the loop below.
+struct DepositSums {
+  const int* __restrict slab;
+  double *__restrict force, *__restrict force_frac, *__restrict drag_u, *__restrict drag_u_frac,
+      *__restrict drag, *__restrict drag_frac, *__restrict drag_frac2;
+};
+
+/// One recorded kick into the deposits of grain i (FluidProfile::SlabMoments): force J/dt,
+/// drag c/2 and u_seen at frac = t - d.slab[i]; with same_slab false it adds zero.
+[[gnu::always_inline]] inline void add_kick_deposit(const DepositSums& d, std::size_t i,
+                                                    bool same_slab, double t, double impulse,
+                                                    double u, double c, double inv_dt) {
+  const double f = same_slab ? impulse * inv_dt : 0.0, half_c = same_slab ? 0.5 * c : 0.0;
+  const double frac = t - d.slab[i], cu = half_c * u;
+  d.force[i] += f;
+  d.force_frac[i] += f * frac;
+  d.drag_u[i] += cu;
+  d.drag_u_frac[i] += cu * frac;
+  d.drag[i] += half_c;
+  d.drag_frac[i] += half_c * frac;
+  d.drag_frac2[i] += half_c * frac * frac;
+}
+
+/// The kick into the deposits of every grain still in the slab of its sums (slab
+/// min(floor(t), top)); returns how many are not, which add nothing here.
+DENSUS_SIMD_CLONES std::size_t add_kick_deposits(std::size_t n, int top, const DepositSums d,
+                                                 const double* __restrict t,
+                                                 const double* __restrict impulse,
+                                                 const double* __restrict u,
+                                                 const double* __restrict c, double inv_dt) {
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool same = std::min(static_cast<int>(t[i]), top) == d.slab[i];
+    moved += same ? 0 : 1;
+    add_kick_deposit(d, i, same, t[i], impulse[i], u[i], c[i], inv_dt);
+  }
+  return moved;
 }
 
 /// Steps 1-4 for n grains, arrays from the first bulk grain (FluidCoupling::open_step): each
@@ -372,7 +433,7 @@ void FluidCoupling::open_step(Scene& s, HalfStep& half) {
              p.y.data() + b, p.vx.data() + b, p.vy.data() + b, half.vx.data(), half.vy.data(),
              f.fx.data() + b, f.fy.data() + b, record_.t.data(), record_.u.data(),
              record_.impulse.data(), dissipated_.data());
-  record_kick(s, false);
+  record_kick(s);
 }
 
 void FluidCoupling::close_step(Scene& s, const HalfStep& half) {
@@ -388,40 +449,35 @@ void FluidCoupling::close_step(Scene& s, const HalfStep& half) {
   close_kick(n, at, coefficients_of(grain_), p.y.data() + b, p.vx.data() + b, p.vy.data() + b,
              half.vx.data(), half.vy.data(), f.fx.data() + b, f.fy.data() + b,
              record_.t.data(), record_.u.data(), record_.impulse.data(), dissipated_.data());
-  record_kick(s, true);
+  record_kick(s);
 }
 
-void FluidCoupling::record_kick(const Scene& s, bool closing) {
+void FluidCoupling::record_kick(const Scene& s) {
   const KickRecord& r = record_;
-  const GrainKicks& g = grain_;
+  GrainDeposits& d = deposits_;
   const std::size_t n = r.t.size();
-  const double inv_dt = 1.0 / s.dt;
   const LedgerSums sums = ledger_sums(n, dissipated_.data(), r.impulse.data(), r.u.data());
-  // Deposits: the step's mean force J/dt at the grain's height, with its share of d(J/dt)/du:
-  // two recorded half kicks per step, each c h/dt = c/2 for the slow response (see the
-  // header). The closing kick's are held; the opening kick makes them with its own.
-  if (closing) {
-    flush_held();  // (none in a step: the opening kick made them)
-    std::swap(held_, record_);
-    held_inv_dt_ = inv_dt;
-    has_held_ = true;
-  } else {
-    for (std::size_t a = 0; a < n; ++a) {
-      const double t = r.t[a], u = r.u[a], f = r.impulse[a] * inv_dt, half_c = 0.5 * g.c[a];
-      if (has_held_ && held_.t[a] == t && held_.u[a] == u) {  // the same deposit point
-        profile_.deposit_at_height(t, held_.impulse[a] * held_inv_dt_ + f, g.c[a], u);
-      } else {
-        if (has_held_)
-          profile_.deposit_at_height(held_.t[a], held_.impulse[a] * held_inv_dt_, half_c,
-                                     held_.u[a]);
-        profile_.deposit_at_height(t, f, half_c, u);
-      }
-    }
-    has_held_ = false;
-  }
   sum_dissipated_ += sums.dissipated;
   sum_work_ += sums.work;
   sum_impulse_ += sums.impulse;
+  // The step's mean force J/dt at the grain's height, with its share of d(J/dt)/du: two
+  // recorded half kicks per step, each c h/dt = c/2 for the slow response (see the header).
+  const int top = profile_.n_slabs() - 1;
+  const double inv_dt = 1.0 / s.dt;
+  const DepositSums sums_of{d.slab.data(),   d.force.data(),       d.force_frac.data(),
+                            d.drag_u.data(), d.drag_u_frac.data(), d.drag.data(),
+                            d.drag_frac.data(), d.drag_frac2.data()};
+  if (add_kick_deposits(n, top, sums_of, r.t.data(), r.impulse.data(), r.u.data(),
+                        grain_.c.data(), inv_dt) == 0)
+    return;
+  // Grains that changed slab (rare: a slab is d/3 high): their sums go into the profile, and
+  // this kick starts new ones.
+  for (std::size_t a = 0; a < n; ++a)
+    if (const int k = std::min(static_cast<int>(r.t[a]), top); k != d.slab[a]) {
+      deposit_grain(a);
+      d.slab[a] = k;
+      add_kick_deposit(sums_of, a, true, r.t[a], r.impulse[a], r.u[a], grain_.c[a], inv_dt);
+    }
 }
 
 void FluidCoupling::end_step(const Scene& s) {
@@ -430,7 +486,8 @@ void FluidCoupling::end_step(const Scene& s) {
   step_impulse_x_ = sum_impulse_;
   sum_dissipated_ = sum_work_ = sum_impulse_ = 0.0;
   const bool refresh_due = ++steps_since_refresh_ >= refresh_every_;
-  if (profile_.solves_at_end_step() || refresh_due) flush_held();
+  if (profile_.solves_at_end_step())
+    for (std::size_t a = 0; a < deposits_.slab.size(); ++a) deposit_grain(a);
   if (profile_.end_step()) cache_profile();
   if (refresh_due) refresh(s);
 }

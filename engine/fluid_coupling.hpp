@@ -8,18 +8,17 @@
 /// exactly as without this file. The integrator calls, in each step (see integrator.hpp):
 ///     open_step        in one pass over the grains:
 ///                        the opening half kick  -> J, D, u J into the step ledger; J/dt, c/2
-///                                                  and the u_f felt deposited (with the last
-///                                                  step's held ones)
+///                                                  and the u_f felt into the grain's deposits
 ///                        the drift, the save of the half-step velocity
 ///                        sync_walls             -> no-slip planes and velocities of the profile
 ///                                                  (the caller has moved the walls)
 ///                        the predictor half kick -> velocity only
 ///     (compute_forces: sync_walls, wall_power into injected_power, dissipated_power)
 ///     close_step       correcting half kick from the saved velocity -> J, D, u J; J/dt, c/2,
-///                      u_f held
+///                      u_f into the grain's deposits
 ///     end_step       closes the ledger; FluidProfile::end_step (a solve every profile_every
-///                    steps, by default every step); phi(y) and the c_i are refreshed every
-///                    refresh_every steps (default 200).
+///                    steps, by default every step, after the grains' deposits are made);
+///                    phi(y) and the c_i are refreshed every refresh_every steps (default 200).
 /// The fused passes compute what the separate kicks, drift and copies would, operation for
 /// operation: the same bits (the dry step's passes are fused the same way, integrator.cpp).
 /// The ledger's sums over the grains are taken in eight fixed lanes, which vectorise (the same
@@ -51,15 +50,15 @@
 /// y-impulse of the drag is not deposited: the x-averaged fluid has no y-momentum equation
 /// (its pressure takes the y-balance), as in the Supplemental Material.
 ///
-/// One deposit a step. A step's closing kick and the next step's opening kick act at the same
-/// heights with the same u_f and c_i unless the step's end solves a profile or refreshes the
-/// c_i. So the closing kick's deposits are held, and the opening kick deposits each grain's two
-/// impulses as one (the same loads up to round-off: one scatter into the node sums instead of
-/// two, ~6 % of a wet step at 1000 grains). Held deposits are made on their own, as before,
-/// ahead of a solve or a refresh at end_step, and for a grain whose height or u_f differ at the
-/// opening kick (walls moved by hand between steps, a reset). With a solve every step (the
-/// default) nothing is ever merged and the bits are those of two deposits. Held deposits are
-/// part of state(), so a resumed run merges as the original did.
+/// Deposits in each grain's own sums. Between two solves (profile_every steps) a grain mostly
+/// stays in one slab, and its kicks' deposits are linear in the interpolation weights
+/// (1 - frac, frac): so each grain adds its kicks into sums of its own (FluidProfile::
+/// SlabMoments: one vectorised pass a kick, no scatter), which go into the profile's node sums
+/// when the grain changes slab and ahead of each solve. The same loads up to the order of the
+/// additions; a scatter of seven node sums per grain and kick (~3 ns a grain a step at 1000
+/// grains, record_kick) was the largest part of the fluid's cost. With a solve every step (the
+/// default) the sums go into the profile every step, one scatter a step instead of two. The
+/// sums are part of state(), so a resumed run adds as the original did.
 ///
 /// Local volume fraction phi(y). On the profile's slabs (n_slabs across the gap between the
 /// wall-grain centre lines), the solid area of slab j is the exact area of every disk inside
@@ -151,11 +150,11 @@ class FluidCoupling {
   /// was, the drift over dt, the half-step velocities saved into half.vx, half.vy, then
   /// sync_walls to the walls the caller has already moved and the predictor half kick. The
   /// bulk grains' fx and fy are left zero (the predictor is the last reader of F(t)). The
-  /// opening kick adds J, D and u J to the step ledger and deposits J/dt into the profile,
-  /// with the last closing kick's held deposits (see "One deposit a step").
+  /// opening kick adds J, D and u J to the step ledger and its deposits to the grains' own
+  /// (see "Deposits in each grain's own sums").
   void open_step(Scene& s, HalfStep& half);
   /// Step 7 for the bulk grains' translation: v = the saved half-step velocity, then the
-  /// recorded closing half kick with F(t + dt). Its deposits are held for the next opening.
+  /// recorded closing half kick with F(t + dt).
   void close_step(Scene& s, const HalfStep& half);
   /// Ends the step: closes the ledger (powers over s.dt), advances the profile, and refreshes
   /// phi and the c_i every refresh_every steps.
@@ -179,13 +178,13 @@ class FluidCoupling {
 
   const FluidProfile& profile() const { return profile_; }
   /// What the coupling carries from step to step (the profile's state, phi, the c_i and their
-  /// refresh clock, the held deposits, the dilation it follows), as named vectors for a
+  /// refresh clock, the grains' deposits, the dilation it follows), as named vectors for a
   /// checkpoint.
   std::map<std::string, std::vector<double>> state() const;
   /// Restores state() on a coupling built for the same scene; the next steps are then
   /// bit-identical to the saved run's. Throws std::invalid_argument on a mismatch.
   void restore(const std::map<std::string, std::vector<double>>& state, const Scene& s);
-  /// Drops the profile's memory and the deposits not yet solved, held ones included: u_f
+  /// Drops the profile's memory and the deposits not yet solved, the grains' included: u_f
   /// becomes linear Couette (e.g. when a run continues from another point).
   void reset_to_couette();
   /// Preparation only (run protocol, dilation_strain): with on, the drag's vertical slip is
@@ -217,13 +216,23 @@ class FluidCoupling {
     std::vector<double> t, u, impulse;
     void resize(std::size_t n);
   };
+  /// Each grain's deposits since its sums began, by grain from first_: the fields of
+  /// FluidProfile::SlabMoments as arrays, and the slab they fall in (-1: none yet).
+  struct GrainDeposits {
+    std::vector<int> slab;
+    std::vector<double> force, force_frac, drag_u, drag_u_frac, drag, drag_frac, drag_frac2;
+    /// n grains with empty sums.
+    void clear(std::size_t n);
+    std::vector<std::vector<double>*> sums();
+    std::vector<const std::vector<double>*> sums() const;
+  };
   /// Recomputes every grain's kick coefficients from its c for a half kick of h.
   void set_half_step(const Scene& s, double h);
-  /// The ledger's sums of the kick just recorded (record_, dissipated_), and its deposits:
-  /// made with the held ones at the opening, held at the closing.
-  void record_kick(const Scene& s, bool closing);
-  /// Deposits the held kick of each grain as a kick of its own, and holds none.
-  void flush_held();
+  /// The ledger's sums of the kick just recorded (record_, dissipated_), and its deposits
+  /// into the grains' sums (first made into the profile for the grains that changed slab).
+  void record_kick(const Scene& s);
+  /// Makes grain a's sums (from first_) into the profile's node sums and empties them.
+  void deposit_grain(std::size_t a);
   /// Copies u_f at the nodes and the slab geometry for the kicks (after any profile change).
   void cache_profile();
 
@@ -236,9 +245,7 @@ class FluidCoupling {
   KickRecord record_;  ///< scratch of a recorded kick
   std::vector<double> dissipated_;  ///< its D per grain, scratch for the ledger's sum
   std::vector<double> node_u_before_;  ///< u_f at the nodes before open_step's sync_walls
-  KickRecord held_;  ///< the last closing kick's record, its deposits not yet made
-  bool has_held_ = false;
-  double held_inv_dt_ = 0.0;  ///< 1/dt of that kick
+  GrainDeposits deposits_;  ///< the grains' deposits not yet made into the profile
   std::vector<double> node_u_;  ///< u_f at the profile's nodes, from cache_profile()
   double y_bottom_ = 0.0, slabs_per_height_ = 0.0;
   bool follow_dilation_ = false;

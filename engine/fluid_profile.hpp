@@ -172,6 +172,25 @@ class FluidProfile {
     b.drag += c1 * w1;
     a.drag_next += c0 * w1;
   }
+  /// Sums over kicks that all fell in slab `slab` (each a deposit_at(slab, frac, f, c, u)):
+  /// the force, drag and drag x u_seen, each plain and times frac, and the drag times frac^2.
+  /// The node sums are linear in them (w0 = 1 - frac, w1 = frac), so one call deposits what
+  /// the kicks would have one by one (up to the order of the additions).
+  struct SlabMoments {
+    double force = 0.0, force_frac = 0.0, drag_u = 0.0, drag_u_frac = 0.0;
+    double drag = 0.0, drag_frac = 0.0, drag_frac2 = 0.0;
+  };
+  void deposit_moments(int slab, const SlabMoments& m) {
+    NodeSums& a = sums_[slab];
+    NodeSums& b = sums_[slab + 1];
+    a.force += m.force - m.force_frac;
+    b.force += m.force_frac;
+    a.drag_u += m.drag_u - m.drag_u_frac;
+    b.drag_u += m.drag_u_frac;
+    a.drag += m.drag - 2.0 * m.drag_frac + m.drag_frac2;  // sum c w0^2
+    b.drag += m.drag_frac2;                                // sum c w1^2
+    a.drag_next += m.drag_frac - m.drag_frac2;             // sum c w0 w1
+  }
   /// deposit_at for the height t in slab units (y = node_y(0) + t x slab_width(), t in
   /// [0, n_slabs]): slab floor(t), the top node's t in the last slab.
   void deposit_at_height(double t, double fx_coupling, double drag, double u_seen) {

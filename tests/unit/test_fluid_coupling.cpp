@@ -226,6 +226,68 @@ TEST(CoupledStep, MomentumGivenToTheGrainsIsTakenFromTheFluid) {
   }
 }
 
+TEST(CoupledStep, DepositsOfGrainsThatChangeSlabReachTheFluid) {
+  // Free grains crossing the slabs (|v_y| up to 1, slabs 10/12 high, 2 time units a solve):
+  // each grain's sums go into the profile when it changes slab (FluidCoupling, "Deposits in
+  // each grain's own sums"), and the solve's loads must still be every kick's. The walls then
+  // supply, L_x dt every (tau_top - tau_bottom), the ledger's impulse plus the linearised
+  // response sum_kicks dt (c_i/2) (u_new(y_i) - u_seen_i), replayed kick by kick, as in
+  // MomentumGivenToTheGrainsIsTakenFromTheFluid (whose window sees no grain change slab).
+  const double eta = 0.01;  // drag time m/c ~ 10: the grains keep their vertical motion
+  const int every = 200, n_slabs = 12;
+  Scene s = walled_box(30.0, 0.2);
+  Rng rng(7);
+  scenes::add_random_grains(s, rng, 40, 0, 30, 2.5, 7.5);
+  StepPipeline pipeline;  // no contacts: the drag alone
+  scenes::finish(s, pipeline);
+  s.dt = 0.01;
+  pipeline.fluid = make_fluid_coupling(fluid_params(eta, every, 1, n_slabs), DragParams{eta}, s);
+  const FluidCoupling& fluid = *pipeline.fluid;
+  const Particles& p = s.particles;
+  for (int step = 0; step < every; ++step) advance(s, pipeline);  // a profile that is not Couette
+  struct Kick {
+    std::size_t i;
+    double y, u, c;
+  };
+  std::vector<Kick> kicks;  // every recorded kick: grain, height, the u_f it felt, its c_i
+  double ledger = 0.0, scale = 0.0;
+  for (int step = 0; step < every; ++step) {
+    // The profile and the c_i of this step's kicks (both change at the last step's end).
+    const FluidProfile in_use = fluid.profile();
+    std::vector<double> c(p.size());
+    for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i) c[i] = fluid.drag_coefficient_of(i);
+    auto record = [&] {
+      for (std::size_t i = p.bulk_begin; i < p.bulk_end; ++i)
+        kicks.push_back({i, p.y[i], in_use.velocity(p.y[i]), c[i]});
+    };
+    record();  // the opening kick: start-of-step heights
+    advance(s, pipeline);
+    record();  // the closing kick: after the drift (the walls do not move)
+    ledger += fluid.step_impulse_x();
+    scale += std::abs(fluid.step_impulse_x());
+  }
+  const FluidProfile& f = fluid.profile();
+  ASSERT_EQ(f.solves(), 2);
+  int slab_changes = 0;
+  const std::size_t nb = p.bulk_end - p.bulk_begin;
+  for (std::size_t k = nb; k < kicks.size(); ++k)
+    slab_changes += f.slab_of(kicks[k].y) != f.slab_of(kicks[k - nb].y);
+  EXPECT_GT(slab_changes, 20);  // of 40 grains
+  double response = 0.0, response_scale = 0.0;
+  for (const Kick& k : kicks) {
+    const double u_new = f.velocity(k.y), half_c_dt = 0.5 * k.c * s.dt;
+    response += half_c_dt * (u_new - k.u);
+    response_scale += half_c_dt * (std::abs(u_new) + std::abs(k.u));
+  }
+  const double supplied =
+      s.box.lx * s.dt * every * (f.wall_shear_stress_top() - f.wall_shear_stress_bottom());
+  ASSERT_GT(scale, 0.0);
+  EXPECT_NEAR(supplied, ledger + response, 1e-12 * (scale + response_scale));
+  EXPECT_GT(std::abs(ledger), 1e-3 * (scale + response_scale));  // not round-off
+  std::printf("over one solve: %d slab changes, deposits %.3e, linearised response %.3e\n",
+              slab_changes, ledger, response);
+}
+
 TEST(CoupledStep, DragAddsNoStabilityLimitToAContact) {
   // Two overlapping grains, elastic frictionless contact, fluid at rest. Dry, the step is
   // stable for omega_0 dt < 2; with drag the bound is 2 sqrt(x coth x) >= 2 (integrator.hpp).

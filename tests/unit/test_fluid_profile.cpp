@@ -434,6 +434,37 @@ TEST(FluidProfile, PowerToTheGrainsIsClosedAtTheirOwnHeights) {
   }
 }
 
+TEST(FluidProfile, SlabMomentsDepositWhatTheKicksWouldOneByOne) {
+  // FluidCoupling sums each grain's kicks while it stays in one slab and deposits the moments:
+  // the node sums, hence the solved profile and the wall stresses, must be those of the kicks
+  // deposited one by one, up to round-off.
+  const int n = 7, slab = 3;
+  FluidProfile one_by_one(params(n), kLx, kYb, kYt, kVb, kVt), moments = one_by_one;
+  FluidProfile::SlabMoments m;
+  for (int k = 0; k < 50; ++k) {
+    const double frac = std::fmod(0.618034 * k, 1.0), f = 0.3 * std::sin(1.3 * k) + 0.05;
+    const double c = 2.0 + std::cos(0.9 * k), u = 0.4 * std::cos(0.7 * k);
+    one_by_one.deposit_at(slab, frac, f, c, u);
+    m.force += f;
+    m.force_frac += f * frac;
+    m.drag_u += c * u;
+    m.drag_u_frac += c * u * frac;
+    m.drag += c;
+    m.drag_frac += c * frac;
+    m.drag_frac2 += c * frac * frac;
+  }
+  moments.deposit_moments(slab, m);
+  const std::vector<double> a = one_by_one.state().at("sums"), b = moments.state().at("sums");
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_NEAR(a[k], b[k], 1e-13 * 150) << k;
+  ASSERT_TRUE(one_by_one.end_step());
+  ASSERT_TRUE(moments.end_step());
+  for (int j = 0; j <= n; ++j)
+    EXPECT_NEAR(one_by_one.node_velocity(j), moments.node_velocity(j), 1e-13) << j;
+  EXPECT_NEAR(one_by_one.wall_shear_stress_top(), moments.wall_shear_stress_top(), 1e-13);
+  EXPECT_NEAR(one_by_one.wall_shear_stress_bottom(), moments.wall_shear_stress_bottom(), 1e-13);
+}
+
 TEST(FluidProfile, WithoutDragTheTwoSchemesSolveTheSameProfile) {
   const Forcing forcing = sinusoidal(0.02, -0.015);
   FluidProfile a(params(32, 2, 3), kLx, kYb, kYt, kVb, kVt);
