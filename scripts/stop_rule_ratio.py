@@ -5,11 +5,12 @@ cap) over the particle-steps the runs took (they stop when their errors reach th
 
 usage: stop_rule_ratio.py DIR [DIR ...]     e.g. results/paper/fig2_fig3/paper
 
-A run's cap is its strain cap plus, for a wet run started fresh, its dilation strain (the
-free dilation before sampling), in steps: (strain + dilation_strain) / (shear_rate dt), read
-from the run's HDF5 attributes (/parameters, /resolved, /run/steps). The ratio is summed over
-runs (total cap over total taken), overall and by band of I. Checkpoints, states and runs
-without those attributes (unfinished) are skipped, and counted."""
+Both protocols shear a wet run first for its dilation strain (the free dilation before
+sampling, not in /run/steps), so both counts include it: taken = /run/steps + the dilation's
+steps, cap = (strain + dilation_strain) / (shear_rate dt), from the run's HDF5 attributes
+(/parameters, /resolved, /run). The ratio is summed over runs (total cap over total taken),
+overall and by band of I. Checkpoints, states and runs without those attributes (unfinished)
+are skipped, and counted."""
 import glob
 import re
 import subprocess
@@ -31,10 +32,8 @@ def run_steps(path):
         v = {k: float(attribute(path, a)) for k, a in keys.items()}
     except (TypeError, ValueError):
         return None
-    fresh = not attribute(path, "/parameters/start_from")
-    wet = v["I_over_J"] > 0
-    cap_strain = v["strain"] + (v["dilation"] if wet and fresh else 0.0)
-    return v["I"], v["steps"], cap_strain / (v["rate"] * v["dt"])
+    dilation = (v["dilation"] if v["I_over_J"] > 0 else 0.0) / (v["rate"] * v["dt"])
+    return v["I"], v["steps"] + dilation, v["strain"] / (v["rate"] * v["dt"]) + dilation
 
 
 def main(dirs):
