@@ -143,8 +143,8 @@ int dry_run(std::vector<Chain>& chains) {
                 c.point().control == Control::phi_target ? " (first of a phi search)" : "");
   }
   std::printf(
-      "%d run(s) to start, ~%.3g particle-steps, ~%s of one core (at %s; runs stopping on "
-      "their error targets take less)\n",
+      "%d run(s) to start, ~%.3g particle-steps at the strain caps, ~%s of one core (at "
+      "%s)\n",
       to_run, total, Progress::duration(seconds).c_str(), costs.describe().c_str());
   return 0;
 }

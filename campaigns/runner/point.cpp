@@ -38,7 +38,7 @@ double estimated_particle_steps(const RunParams& p) {
 }
 
 double estimated_seconds(const RunParams& p, const StepCosts& costs) {
-  return estimated_particle_steps(p) * costs.of(p) * 1e-9;
+  return estimated_particle_steps(p) * costs.cap_share(p) * costs.of(p) * 1e-9;
 }
 
 namespace {

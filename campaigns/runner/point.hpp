@@ -56,8 +56,9 @@ double sheared_strain(const RunParams& p);
 /// Estimated cost of a run in particle-steps: n_grains x sheared_strain / (I dt) (walls and
 /// the compression of the packing not counted).
 double estimated_particle_steps(const RunParams& p);
-/// Estimated core-seconds of a run: estimated_particle_steps x its kind's cost per
-/// particle-step (step_costs.hpp; by default the README machine's).
+/// Estimated core-seconds of a run: estimated_particle_steps x the share of its cap it is
+/// expected to take x its kind's cost per particle-step (step_costs.hpp; by default the
+/// whole cap and the README machine's costs).
 double estimated_seconds(const RunParams& p, const StepCosts& costs = {});
 
 }  // namespace densus::campaign

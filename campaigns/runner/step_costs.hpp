@@ -5,7 +5,12 @@
 // the speed of its sheared part): the median of each kind, once there are enough runs of it.
 // Otherwise the figures measured on the README's machine (2026-12-15), which a faster machine
 // beats by ~2x (2026-12-24: dry 7-11 ns, wet 15-20).
+// And the stop rule's share of the strain cap: a run with error targets stops when it reaches
+// them, measured (paper tier, 2026-12-24) at ~0.9 of its cap at I >= 0.05 and ~0.25 at
+// I = 10^-3.5, so an estimate at the cap reads several times too long at low I. The finished
+// runs with targets give each run's expected share, from those at about its I.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/io/parameters.hpp"
@@ -20,13 +25,25 @@ struct StepCosts {
   int runs[3] = {0, 0, 0};  ///< finished runs behind ns[k]; 0: the default
   static Kind kind_of(const RunParams& p);
   double of(const RunParams& p) const { return ns[kind_of(p)]; }
-  /// "20 ns per particle-step dry (default), 16.2 wet (median of 12 runs here), ..."
+
+  /// (log10 I, share of its cap taken) of every finished run with error targets; the share
+  /// counts the dilation's steps on both sides, as estimated_particle_steps() does.
+  std::vector<std::pair<double, double>> stopped;
+  int min_runs = 3;  ///< finished runs a median needs
+  /// Share of its cap a run is expected to take: 1 without error targets; else the median
+  /// share of the finished runs with targets within 0.3 decade of its I, when there are
+  /// min_runs of them; else 1.
+  double cap_share(const RunParams& p) const;
+
+  /// "20 ns per particle-step dry (default), 16.2 wet (median of 12 runs here), ...; runs with
+  /// error targets at the measured share of their caps (31 runs here)"
   std::string describe() const;
 };
 
 /// The costs measured by the complete results (<id>.h5) in `dirs` (missing ones are skipped):
-/// each kind with at least min_runs of them gets their median, the others keep the default.
-/// Unreadable files are skipped: a result's speed only informs an estimate.
+/// each kind with at least min_runs of them gets their median, the others keep the default;
+/// and the shares of their caps that those with error targets took. Unreadable files are
+/// skipped: a result's speed only informs an estimate.
 StepCosts measured_step_costs(const std::vector<std::string>& dirs, int min_runs = 3);
 
 }  // namespace densus::campaign

@@ -1,8 +1,11 @@
 // The runner's cost per particle-step from finished results (campaigns/runner/step_costs.hpp):
 // the median of each kind once it has enough runs, the default otherwise, and nothing taken
-// from incomplete results, states or checkpoints.
+// from incomplete results, states or checkpoints; and the share of its strain cap a run with
+// error targets is expected to take, from the finished ones near its I.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -65,5 +68,63 @@ TEST(StepCosts, MediansOfEachKindFromCompleteResultsOnly) {
   wet.I_over_J = 10.0;
   EXPECT_DOUBLE_EQ(estimated_seconds(wet, costs) / estimated_seconds(wet),
                    15.0 / defaults.ns[StepCosts::wet]);
+  fs::remove_all(dir);
+}
+
+namespace {
+/// A finished wet run with error targets that took `share` of its cap of 20 strains plus 0.5
+/// of dilation (shear rate I, dt 0.001: 1000/I steps a strain).
+void write_stopped(const fs::path& path, double I, double share, double targets = 0.005) {
+  H5Writer h5(path.string());
+  h5.attr("/", "complete", std::int64_t{1});
+  h5.attr("/run", "particle_steps_per_second", 1e8);
+  h5.attr("/parameters", "I_over_J", std::string("10"));
+  h5.attr("/parameters", "lubrication", std::string("0"));
+  h5.attr("/parameters", "inertial_number", std::to_string(I));
+  h5.attr("/parameters", "strain", std::string("20"));
+  h5.attr("/parameters", "dilation_strain", std::string("0.5"));
+  h5.attr("/parameters", "target_mu_err", std::to_string(targets));
+  h5.attr("/parameters", "target_phi_err", std::to_string(targets));
+  h5.attr("/resolved", "shear_rate", I);
+  h5.attr("/resolved", "dt", 0.001);
+  const double per_strain = 1000.0 / I, dilation = 0.5 * per_strain;
+  // taken = steps + dilation = share x (20 per_strain + dilation)
+  h5.attr("/run", "steps",
+          static_cast<std::int64_t>(std::llround(share * (20.0 * per_strain + dilation) -
+                                                 dilation)));
+  h5.commit();
+}
+}  // namespace
+
+TEST(StepCosts, RunsWithErrorTargetsAreEstimatedAtTheShareOfTheCapTakenNearTheirI) {
+  const fs::path dir = fs::temp_directory_path() / "densus_test_cap_share";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Near I = 10^-3: three runs (median 0.3); near 10^-1: two (too few); one without targets.
+  write_stopped(dir / "a.h5", 1e-3, 0.2);
+  write_stopped(dir / "b.h5", 1e-3, 0.3);
+  write_stopped(dir / "c.h5", 1.5e-3, 0.5);  // log10 distance 0.18: near 10^-3
+  write_stopped(dir / "d.h5", 0.1, 0.9);
+  write_stopped(dir / "e.h5", 0.1, 0.8);
+  write_stopped(dir / "f.h5", 1e-3, 0.01, 0.0);  // no targets: ran to its cap, not a share
+  const StepCosts costs = measured_step_costs({dir.string()});
+  ASSERT_EQ(costs.stopped.size(), 5u);
+  RunParams p;
+  p.I_over_J = 10.0;
+  p.target_mu_err = 0.005;
+  p.inertial_number = 1e-3;
+  EXPECT_NEAR(costs.cap_share(p), 0.3, 1e-6);
+  p.inertial_number = 10.0 * 1e-3;  // a decade away: no runs near it
+  EXPECT_EQ(costs.cap_share(p), 1.0);
+  p.inertial_number = 0.1;  // two runs only
+  EXPECT_EQ(costs.cap_share(p), 1.0);
+  p.inertial_number = 1e-3;
+  p.target_mu_err = p.target_phi_err = 0.0;  // runs to its cap
+  EXPECT_EQ(costs.cap_share(p), 1.0);
+  // The estimate follows the share.
+  RunParams stopping = p;
+  stopping.target_phi_err = 0.001;
+  EXPECT_NEAR(estimated_seconds(stopping, costs) / estimated_seconds(p, costs), 0.3, 1e-6);
+  EXPECT_NE(costs.describe().find("5 such runs"), std::string::npos) << costs.describe();
   fs::remove_all(dir);
 }
