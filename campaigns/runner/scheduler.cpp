@@ -235,13 +235,15 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
                                 ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
-      // The run's cost spans its dilation and its shear (point.hpp, sheared_strain).
+      // The run's cost spans its dilation and its shear (point.hpp, sheared_strain), estimated
+      // at the share of that strain a run with error targets is expected to take.
       const RunParams& p = ch.run->params;
       const double dilation = sheared_strain(p) - p.strain;
       const double sheared = ch.phase == "dilation" ? ch.done
                              : ch.phase == "shear"  ? dilation + ch.done
                                                     : 0.0;
-      cost_running += ch.run->cost * std::min(1.0, sheared / sheared_strain(p));
+      const double expected = ch.chain->costs().cap_share(p) * sheared_strain(p);
+      cost_running += ch.run->cost * std::min(1.0, sheared / expected);
     }
     status.waiting = static_cast<int>(ready.size());
     status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;
