@@ -11,9 +11,10 @@ namespace {
 double since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
-std::string eta(double elapsed, double fraction) {
-  if (fraction <= 0.0) return "?";
-  return Progress::duration(elapsed * (1.0 - fraction) / fraction);
+/// Time left at this invocation's rate: `here` of the cost done in `elapsed`, `left` to do.
+std::string eta(double elapsed, double here, double left) {
+  if (here <= 0.0) return "?";
+  return Progress::duration(elapsed * left / here);
 }
 std::string eta(double seconds) { return seconds < 0.0 ? "?" : Progress::duration(seconds); }
 }  // namespace
@@ -45,7 +46,8 @@ std::vector<std::string> Progress::lines(const CampaignStatus& s) const {
                 "%s: %d done, %d skipped, %d failed, %zu running, %d waiting | %3.0f%% | "
                 "elapsed %s, ETA %s",
                 title_.c_str(), s.finished, s.skipped, s.failed, s.running.size(), s.waiting,
-                100.0 * s.fraction, duration(elapsed).c_str(), eta(elapsed, s.fraction).c_str());
+                100.0 * s.fraction, duration(elapsed).c_str(),
+                eta(elapsed, s.fraction_here, 1.0 - s.fraction).c_str());
   std::vector<std::string> v = {buf};
   for (const RunningPoint& r : s.running) {
     const double f = r.strain_total > 0.0 ? r.strain_done / r.strain_total : 0.0;

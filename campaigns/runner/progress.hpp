@@ -28,6 +28,9 @@ struct RunningPoint {
 struct CampaignStatus {
   int finished = 0, failed = 0, skipped = 0, waiting = 0;  ///< runs, this invocation
   double fraction = 0.0;                                   ///< of the known cost
+  /// Of the known cost, the part done by this invocation (without what resumed runs had done
+  /// before it): the campaign's ETA is elapsed x (1 - fraction) / fraction_here.
+  double fraction_here = 0.0;
   std::vector<RunningPoint> running;
 };
 

@@ -42,6 +42,7 @@ struct Child {
   double done = 0.0, total = 0.0;
   Clock::time_point phase_seen;  ///< when this phase was first read, at strain phase_done0
   double phase_done0 = 0.0;
+  double sheared0 = -1.0;  ///< strain sheared when first read (> 0 for a resumed run); < 0: not yet
 
   /// Seconds to the end of the phase at the rate since it was first seen; < 0 while unknown.
   double phase_eta() const {
@@ -230,8 +231,8 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       changed();
     }
     CampaignStatus status = count(chains);
-    double cost_running = 0.0;
-    for (const Child& ch : running) {
+    double cost_running = 0.0, cost_here = cost_done;  // cost_here: this invocation's work
+    for (Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
                                 ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
@@ -244,9 +245,14 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
                                                     : 0.0;
       const double expected = ch.chain->costs().cap_share(p) * sheared_strain(p);
       cost_running += ch.run->cost * std::min(1.0, sheared / expected);
+      if (ch.sheared0 < 0.0 && (ch.phase == "dilation" || ch.phase == "shear"))
+        ch.sheared0 = sheared;  // what a resumed run had done before this invocation
+      if (ch.sheared0 >= 0.0)
+        cost_here += ch.run->cost * std::clamp((sheared - ch.sheared0) / expected, 0.0, 1.0);
     }
     status.waiting = static_cast<int>(ready.size());
     status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;
+    status.fraction_here = cost_known > 0.0 ? cost_here / cost_known : 1.0;
     progress.update(status);
   }
   progress.finish();
