@@ -44,6 +44,16 @@ struct Child {
   double phase_done0 = 0.0;
   double sheared0 = -1.0;  ///< strain sheared when first read (> 0 for a resumed run); < 0: not yet
 
+  /// The strain the run's estimated cost spans: its dilation and its shear (point.hpp,
+  /// sheared_strain), at the share of it a run with error targets is expected to take.
+  double expected_strain() const {
+    return chain->costs().cap_share(run->params) * sheared_strain(run->params);
+  }
+  /// The share of the estimate a resumed run had done before this invocation.
+  double prior_share() const {
+    return sheared0 > 0.0 ? std::min(1.0, sheared0 / expected_strain()) : 0.0;
+  }
+
   /// Seconds to the end of the phase at the rate since it was first seen; < 0 while unknown.
   double phase_eta() const {
     const double rate = (done - phase_done0) /
@@ -158,6 +168,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
   std::vector<Run*> ready;  // runs waiting for a free job, in the order they became ready
   std::vector<Chain*> owner;
   double cost_known = 0.0, cost_done = 0.0;
+  double cost_done_here = 0.0;  // of cost_done, without what resumed runs had done before
   auto collect = [&](Chain& c) {  // asks a chain for its next run, reports what it skipped
     const std::size_t before = c.runs().size();
     Run* r = c.next();
@@ -224,6 +235,7 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       ch.chain->finished(*ch.run, exit_status(wstatus));
       cost_done += ch.run->cost;
+      cost_done_here += ch.run->cost * (1.0 - ch.prior_share());
       progress.event(event_line(*ch.run, *ch.chain, seconds));
       Chain* c = ch.chain;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -231,24 +243,21 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       changed();
     }
     CampaignStatus status = count(chains);
-    double cost_running = 0.0, cost_here = cost_done;  // cost_here: this invocation's work
+    double cost_running = 0.0, cost_here = cost_done_here;  // this invocation's work
     for (Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
                                 ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
-      // The run's cost spans its dilation and its shear (point.hpp, sheared_strain), estimated
-      // at the share of that strain a run with error targets is expected to take.
       const RunParams& p = ch.run->params;
       const double dilation = sheared_strain(p) - p.strain;
       const double sheared = ch.phase == "dilation" ? ch.done
                              : ch.phase == "shear"  ? dilation + ch.done
                                                     : 0.0;
-      const double expected = ch.chain->costs().cap_share(p) * sheared_strain(p);
-      cost_running += ch.run->cost * std::min(1.0, sheared / expected);
+      const double share = std::min(1.0, sheared / ch.expected_strain());
+      cost_running += ch.run->cost * share;
       if (ch.sheared0 < 0.0 && (ch.phase == "dilation" || ch.phase == "shear"))
         ch.sheared0 = sheared;  // what a resumed run had done before this invocation
-      if (ch.sheared0 >= 0.0)
-        cost_here += ch.run->cost * std::clamp((sheared - ch.sheared0) / expected, 0.0, 1.0);
+      cost_here += ch.run->cost * std::max(0.0, share - ch.prior_share());
     }
     status.waiting = static_cast<int>(ready.size());
     status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;
