@@ -49,6 +49,14 @@ struct Child {
   double expected_strain() const {
     return chain->costs().cap_share(run->params) * sheared_strain(run->params);
   }
+  /// The strain sheared so far, dilation included, from the last progress read.
+  double sheared() const {
+    const double dilation = sheared_strain(run->params) - run->params.strain;
+    return phase == "dilation" ? done : phase == "shear" ? dilation + done : 0.0;
+  }
+  /// Done, in units of the run's estimated cost: past 1 when the run goes on beyond the strain
+  /// its estimate expected (its cost then grows with it, so that the ETA keeps counting it).
+  double share() const { return sheared() / expected_strain(); }
   /// The share of the estimate a resumed run had done before this invocation.
   double prior_share() const {
     return sheared0 > 0.0 ? std::min(1.0, sheared0 / expected_strain()) : 0.0;
@@ -234,8 +242,10 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       }
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       ch.chain->finished(*ch.run, exit_status(wstatus));
-      cost_done += ch.run->cost;
-      cost_done_here += ch.run->cost * (1.0 - ch.prior_share());
+      const double used = std::max(1.0, ch.share());  // of its estimate, as last read
+      cost_known += ch.run->cost * (used - 1.0);
+      cost_done += ch.run->cost * used;
+      cost_done_here += ch.run->cost * (used - ch.prior_share());
       progress.event(event_line(*ch.run, *ch.chain, seconds));
       Chain* c = ch.chain;
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(i));
@@ -243,25 +253,23 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
       changed();
     }
     CampaignStatus status = count(chains);
-    double cost_running = 0.0, cost_here = cost_done_here;  // this invocation's work
+    // cost_over: the running runs' work beyond their estimates; cost_here: this invocation's.
+    double cost_running = 0.0, cost_over = 0.0, cost_here = cost_done_here;
     for (Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
                                 ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
-      const RunParams& p = ch.run->params;
-      const double dilation = sheared_strain(p) - p.strain;
-      const double sheared = ch.phase == "dilation" ? ch.done
-                             : ch.phase == "shear"  ? dilation + ch.done
-                                                    : 0.0;
-      const double share = std::min(1.0, sheared / ch.expected_strain());
+      const double share = ch.share();
       cost_running += ch.run->cost * share;
+      cost_over += ch.run->cost * std::max(0.0, share - 1.0);
       if (ch.sheared0 < 0.0 && (ch.phase == "dilation" || ch.phase == "shear"))
-        ch.sheared0 = sheared;  // what a resumed run had done before this invocation
+        ch.sheared0 = ch.sheared();  // what a resumed run had done before this invocation
       cost_here += ch.run->cost * std::max(0.0, share - ch.prior_share());
     }
     status.waiting = static_cast<int>(ready.size());
-    status.fraction = cost_known > 0.0 ? (cost_done + cost_running) / cost_known : 1.0;
-    status.fraction_here = cost_known > 0.0 ? cost_here / cost_known : 1.0;
+    const double known = cost_known + cost_over;
+    status.fraction = known > 0.0 ? (cost_done + cost_running) / known : 1.0;
+    status.fraction_here = known > 0.0 ? cost_here / known : 1.0;
     progress.update(status);
   }
   progress.finish();
