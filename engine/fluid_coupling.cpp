@@ -175,7 +175,8 @@ void FluidCoupling::deposit_grain(std::size_t a) {
   if (d.slab[a] < 0) return;
   profile_.deposit_moments(d.slab[a], {d.force[a], d.force_frac[a], d.drag_u[a], d.drag_u_frac[a],
                                        d.drag[a], d.drag_frac[a], d.drag_frac2[a]});
-  for (std::vector<double>* v : d.sums()) (*v)[a] = 0.0;
+  d.force[a] = d.force_frac[a] = d.drag_u[a] = d.drag_u_frac[a] = 0.0;
+  d.drag[a] = d.drag_frac[a] = d.drag_frac2[a] = 0.0;
 }
 
 void FluidCoupling::GrainDeposits::clear(std::size_t n) {
