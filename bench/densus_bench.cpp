@@ -199,7 +199,7 @@ struct Segments {
 /// Archimedes and the campaigns' fluid profile (a solve every 200 steps, memory 10^4), which
 /// starts afresh in each segment, and with `lubrication` the films of the same viscosity.
 Segments time_segments(const Scene& start, const LudingParams& contact, long steps, int repeats,
-                       double viscosity, bool lubrication = false) {
+                       double viscosity, bool lubrication = false, int profile_every = 200) {
   Segments out;
   const double np = static_cast<double>(start.particles.size());
   std::size_t contacts = 0, pairs = 0;
@@ -210,7 +210,7 @@ Segments time_segments(const Scene& start, const LudingParams& contact, long ste
     if (viscosity > 0.0) {
       FluidParams fluid;
       fluid.viscosity = viscosity;
-      fluid.profile_every = 200;
+      fluid.profile_every = profile_every;
       fluid.profile_memory = 10000;
       DragParams drag;
       drag.viscosity = viscosity;
@@ -275,7 +275,10 @@ void replay(const std::string& path, const LudingParams& contact, long particle_
 /// The dense row: the N = 1000 cell sheared dry at I = 0.01 for 3 strains (z ~ 2 contacts a
 /// grain, as in the paper tier's low-I points; the I = 0.1 cell above has z ~ 0.5), then timed
 /// from that one state dry and with the fluid, the two alternating so that both see the same
-/// load. wet_over_dry is the ratio of the medians. The fluid's cost does not depend on eta_f,
+/// load. wet_over_dry is the ratio of the medians. The fluid profile is solved every 200 steps
+/// there, as in the campaigns; wet_profile_every_step is the same with a solve every step (the
+/// engine's default profile), where every grain's deposits go into the profile each step. The
+/// fluid's cost does not depend on eta_f,
 /// but the state does: at eta_f = 0.1 (I/J = 10) the segments, started from the dry state, went
 /// from z = 1.9 to 2.6 and the ratio mixed the fluid's cost with that of more contacts; at
 /// eta_f = 10^-3 (I/J = 10^3, an inertial point of Figs. 2-3) both keep the dry state's z.
@@ -284,23 +287,26 @@ void dense_row(const LudingParams& contact, long particle_steps, int runs) {
   const Scene start = prepared_cell(1000, contact, Threads{}, shear_rate);
   const long steps =
       std::max<long>(1000, particle_steps / static_cast<long>(start.particles.size()));
-  Segments dry, wet;
+  Segments dry, wet, wet_every_step;
   for (int r = 0; r < runs; ++r) {
     const Segments d = time_segments(start, contact, steps, 1, 0.0);
     const Segments w = time_segments(start, contact, steps, 1, viscosity);
+    const Segments w1 = time_segments(start, contact, steps, 1, viscosity, false, 1);
     dry.ns.push_back(d.ns[0]);
     wet.ns.push_back(w.ns[0]);
+    wet_every_step.ns.push_back(w1.ns[0]);
     dry.contacts_per_particle += d.contacts_per_particle / runs;
     wet.contacts_per_particle += w.contacts_per_particle / runs;
   }
   std::printf(
       "dense N=%zu threads=1 inertial_number=%g viscosity=%g dry_ns_per_particle_step=%.3f "
       "wet_ns_per_particle_step=%.3f wet_over_dry=%.3f dry_min=%.3f wet_min=%.3f "
-      "contacts_per_particle_dry=%.3f contacts_per_particle_wet=%.3f runs=%d steps=%ld\n",
+      "contacts_per_particle_dry=%.3f contacts_per_particle_wet=%.3f runs=%d steps=%ld "
+      "wet_profile_every_step_ns_per_particle_step=%.3f\n",
       start.particles.size(), shear_rate, viscosity, median(dry.ns), median(wet.ns),
       median(wet.ns) / median(dry.ns), *std::min_element(dry.ns.begin(), dry.ns.end()),
       *std::min_element(wet.ns.begin(), wet.ns.end()), dry.contacts_per_particle,
-      wet.contacts_per_particle, runs, steps);
+      wet.contacts_per_particle, runs, steps, median(wet_every_step.ns));
   std::fflush(stdout);
 }
 
