@@ -19,10 +19,16 @@ double StepCosts::cap_share(const RunParams& p) const {
   if (!(p.target_mu_err > 0.0 || p.target_phi_err > 0.0) || !(p.inertial_number > 0.0))
     return 1.0;
   const double at = std::log10(p.inertial_number);
-  std::vector<double> near;
-  for (const auto& [log_I, share] : stopped)
-    if (std::abs(log_I - at) <= 0.3) near.push_back(share);
-  if (static_cast<int>(near.size()) < std::max(1, min_runs)) return 1.0;
+  const bool viscous = p.I_over_J <= 1.0;
+  std::vector<double> near, side;
+  for (const Stopped& r : stopped)
+    if (std::abs(r.log_I - at) <= 0.3) {
+      near.push_back(r.share);
+      if (r.viscous == viscous) side.push_back(r.share);
+    }
+  const int enough = std::max(1, min_runs);
+  if (static_cast<int>(side.size()) >= enough) near.swap(side);
+  if (static_cast<int>(near.size()) < enough) return 1.0;
   std::sort(near.begin(), near.end());
   const std::size_t m = near.size() / 2;
   return near.size() % 2 ? near[m] : 0.5 * (near[m - 1] + near[m]);
@@ -50,7 +56,7 @@ std::string StepCosts::describe() const {
 StepCosts measured_step_costs(const std::vector<std::string>& dirs, int min_runs) {
   namespace fs = std::filesystem;
   std::vector<double> seen[3];
-  std::vector<std::pair<double, double>> stopped;
+  std::vector<StepCosts::Stopped> stopped;
   for (const std::string& dir : dirs) {
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) continue;
@@ -80,7 +86,7 @@ StepCosts measured_step_costs(const std::vector<std::string>& dirs, int min_runs
           const double cap = number("strain") * per_strain + dilation;
           const double I = number("inertial_number");
           if (cap > 0.0 && taken > 0.0 && I > 0.0)
-            stopped.emplace_back(std::log10(I), std::min(1.0, taken / cap));
+            stopped.push_back({std::log10(I), p.I_over_J <= 1.0, std::min(1.0, taken / cap)});
         } catch (const std::exception&) {
         }
       } catch (const std::exception&) {

@@ -10,7 +10,6 @@
 // I = 10^-3.5, so an estimate at the cap reads several times too long at low I. The finished
 // runs with targets give each run's expected share, from those at about its I.
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "engine/io/parameters.hpp"
@@ -26,13 +25,21 @@ struct StepCosts {
   static Kind kind_of(const RunParams& p);
   double of(const RunParams& p) const { return ns[kind_of(p)]; }
 
-  /// (log10 I, share of its cap taken) of every finished run with error targets; the share
-  /// counts the dilation's steps on both sides, as estimated_particle_steps() does.
-  std::vector<std::pair<double, double>> stopped;
+  /// A finished run with error targets: log10 I, whether it is on the viscous side
+  /// (I/J <= 1), and the share of its cap it took (the dilation's steps counted on both sides,
+  /// as estimated_particle_steps() does).
+  struct Stopped {
+    double log_I;
+    bool viscous;
+    double share;
+  };
+  std::vector<Stopped> stopped;
   int min_runs = 3;  ///< finished runs a median needs
   /// Share of its cap a run is expected to take: 1 without error targets; else the median
-  /// share of the finished runs with targets within 0.3 decade of its I, when there are
-  /// min_runs of them; else 1.
+  /// share of the finished runs with targets within 0.3 decade of its I on its side of I/J = 1
+  /// (viscous points stop later: at I = 10^-3 they took 0.6-1 of their caps where the inertial
+  /// ones took 0.3), or of all of those near its I when its side has fewer than min_runs;
+  /// else 1.
   double cap_share(const RunParams& p) const;
 
   /// "20 ns per particle-step dry (default), 16.2 wet (median of 12 runs here), ...; runs with

@@ -74,11 +74,12 @@ TEST(StepCosts, MediansOfEachKindFromCompleteResultsOnly) {
 namespace {
 /// A finished wet run with error targets that took `share` of its cap of 20 strains plus 0.5
 /// of dilation (shear rate I, dt 0.001: 1000/I steps a strain).
-void write_stopped(const fs::path& path, double I, double share, double targets = 0.005) {
+void write_stopped(const fs::path& path, double I, double share, double targets = 0.005,
+                   double I_over_J = 10.0) {
   H5Writer h5(path.string());
   h5.attr("/", "complete", std::int64_t{1});
   h5.attr("/run", "particle_steps_per_second", 1e8);
-  h5.attr("/parameters", "I_over_J", std::string("10"));
+  h5.attr("/parameters", "I_over_J", std::to_string(I_over_J));
   h5.attr("/parameters", "lubrication", std::string("0"));
   h5.attr("/parameters", "inertial_number", std::to_string(I));
   h5.attr("/parameters", "strain", std::string("20"));
@@ -126,5 +127,16 @@ TEST(StepCosts, RunsWithErrorTargetsAreEstimatedAtTheShareOfTheCapTakenNearTheir
   stopping.target_phi_err = 0.001;
   EXPECT_NEAR(estimated_seconds(stopping, costs) / estimated_seconds(p, costs), 0.3, 1e-6);
   EXPECT_NE(costs.describe().find("5 such runs"), std::string::npos) << costs.describe();
+
+  // The viscous side (I/J <= 1): its own median once it has 3 runs near the I, else all.
+  write_stopped(dir / "v1.h5", 1e-3, 0.9, 0.005, 0.1);
+  write_stopped(dir / "v2.h5", 1e-3, 1.0, 0.005, 1.0);
+  RunParams viscous = stopping;
+  viscous.I_over_J = 0.1;
+  EXPECT_NEAR(measured_step_costs({dir.string()}).cap_share(viscous), 0.5, 1e-6);  // all five
+  write_stopped(dir / "v3.h5", 1.2e-3, 0.8, 0.005, 1.0);
+  const StepCosts with_side = measured_step_costs({dir.string()});
+  EXPECT_NEAR(with_side.cap_share(viscous), 0.9, 1e-6);
+  EXPECT_NEAR(with_side.cap_share(stopping), 0.3, 1e-6);  // the inertial side keeps its own
   fs::remove_all(dir);
 }
