@@ -43,12 +43,9 @@ struct Child {
   Clock::time_point phase_seen;  ///< when this phase was first read, at strain phase_done0
   double phase_done0 = 0.0;
   double sheared0 = -1.0;  ///< strain sheared when first read (> 0 for a resumed run); < 0: not yet
-
   /// The strain the run's estimated cost spans: its dilation and its shear (point.hpp,
   /// sheared_strain), at the share of it a run with error targets is expected to take.
-  double expected_strain() const {
-    return chain->costs().cap_share(run->params) * sheared_strain(run->params);
-  }
+  double expected_strain = 0.0;
   /// The strain sheared so far, dilation included, from the last progress read.
   double sheared() const {
     const double dilation = sheared_strain(run->params) - run->params.strain;
@@ -56,10 +53,10 @@ struct Child {
   }
   /// Done, in units of the run's estimated cost: past 1 when the run goes on beyond the strain
   /// its estimate expected (its cost then grows with it, so that the ETA keeps counting it).
-  double share() const { return sheared() / expected_strain(); }
+  double share() const { return sheared() / expected_strain; }
   /// The share of the estimate a resumed run had done before this invocation.
   double prior_share() const {
-    return sheared0 > 0.0 ? std::min(1.0, sheared0 / expected_strain()) : 0.0;
+    return sheared0 > 0.0 ? std::min(1.0, sheared0 / expected_strain) : 0.0;
   }
 
   /// Seconds to the end of the phase at the rate since it was first seen; < 0 while unknown.
@@ -110,7 +107,9 @@ Child spawn(const std::string& engine, Chain& chain, Run& run) {
   }
   close(fd);
   run.status = "running";
-  return {pid, &chain, &run, Clock::now(), "", 0.0, 0.0, Clock::now(), 0.0};
+  Child child{pid, &chain, &run, Clock::now(), "", 0.0, 0.0, Clock::now(), 0.0};
+  child.expected_strain = chain.costs().cap_share(run.params) * sheared_strain(run.params);
+  return child;
 }
 
 /// Reads the child's progress file (engine/run.hpp, progress_path): phase, done, total.
@@ -127,6 +126,8 @@ void read_progress(Child& c) {
     }
     c.done = done;
     c.total = total;
+    if (c.sheared0 < 0.0 && (c.phase == "dilation" || c.phase == "shear"))
+      c.sheared0 = c.sheared();  // what a resumed run had done before this invocation
   }
   std::fclose(f);
 }
@@ -255,15 +256,13 @@ bool run_chains(std::vector<Chain>& chains, const SchedulerOptions& options, Pro
     CampaignStatus status = count(chains);
     // cost_over: the running runs' work beyond their estimates; cost_here: this invocation's.
     double cost_running = 0.0, cost_over = 0.0, cost_here = cost_done_here;
-    for (Child& ch : running) {
+    for (const Child& ch : running) {
       const double seconds = std::chrono::duration<double>(Clock::now() - ch.start).count();
       status.running.push_back({ch.run->id, ch.chain->campaign() + " " + ch.chain->point().label,
                                 ch.phase, ch.done, ch.total, seconds, ch.phase_eta()});
       const double share = ch.share();
       cost_running += ch.run->cost * share;
       cost_over += ch.run->cost * std::max(0.0, share - 1.0);
-      if (ch.sheared0 < 0.0 && (ch.phase == "dilation" || ch.phase == "shear"))
-        ch.sheared0 = ch.sheared();  // what a resumed run had done before this invocation
       cost_here += ch.run->cost * std::max(0.0, share - ch.prior_share());
     }
     status.waiting = static_cast<int>(ready.size());
