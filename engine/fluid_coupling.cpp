@@ -226,6 +226,11 @@ void FluidCoupling::set_half_step(const Scene& s, double h) {
 }
 
 namespace {
+/// The slab of the height t in slab units (t in [0, top + 1]): the top node's t is in the last.
+[[gnu::always_inline]] inline int slab_at(double t, int top) {
+  return std::min(static_cast<int>(t), top);
+}
+
 /// Where the grains of a kick feel the fluid: u_f(y) as FluidProfile::velocity (linear between
 /// nodes, wall values outside the gap), from the height in slab units t (t in [0, n]; a NaN
 /// height gives t = 0, as in slab_of(), so a diverged grain cannot index out of the profile).
@@ -238,7 +243,7 @@ struct ProfileAt {
     const double below = t < top ? t : top;  // std::min(t, top), as a select that vectorises
     return t >= 0.0 ? below : 0.0;
   }
-  [[gnu::always_inline]] int slab(double t) const { return std::min(static_cast<int>(t), n - 1); }
+  [[gnu::always_inline]] int slab(double t) const { return slab_at(t, n - 1); }
   [[gnu::always_inline]] double u(double t) const {
     const int k = slab(t);
     const double frac = t - k;
@@ -328,8 +333,8 @@ struct DepositSums {
   d.drag_frac2[i] += half_c * frac * frac;
 }
 
-/// The kick into the deposits of every grain still in the slab of its sums (slab
-/// min(floor(t), top)); returns how many are not, which add nothing here.
+/// The kick into the deposits of every grain still in the slab of its sums (slab_at);
+/// returns how many are not, which add nothing here.
 DENSUS_SIMD_CLONES std::size_t add_kick_deposits(std::size_t n, int top, const DepositSums d,
                                                  const double* __restrict t,
                                                  const double* __restrict impulse,
@@ -337,7 +342,7 @@ DENSUS_SIMD_CLONES std::size_t add_kick_deposits(std::size_t n, int top, const D
                                                  const double* __restrict c, double inv_dt) {
   std::size_t moved = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const bool same = std::min(static_cast<int>(t[i]), top) == d.slab[i];
+    const bool same = slab_at(t[i], top) == d.slab[i];
     moved += same ? 0 : 1;
     add_kick_deposit(d, i, same, t[i], impulse[i], u[i], c[i], inv_dt);
   }
@@ -474,7 +479,7 @@ void FluidCoupling::record_kick(const Scene& s) {
   // Grains that changed slab (rare: a slab is d/3 high): their sums go into the profile, and
   // this kick starts new ones.
   for (std::size_t a = 0; a < n; ++a)
-    if (const int k = std::min(static_cast<int>(r.t[a]), top); k != d.slab[a]) {
+    if (const int k = slab_at(r.t[a], top); k != d.slab[a]) {
       deposit_grain(a);
       d.slab[a] = k;
       add_kick_deposit(sums_of, a, true, r.t[a], r.impulse[a], r.u[a], grain_.c[a], inv_dt);

@@ -69,8 +69,9 @@ struct BuildInput {
 };
 
 /// Appends the rows of the grains [begin, end) to (first, second, history): every listable
-/// j > i closer than the cut, ascending, its spring carried over from the old list. (A branch-free version of the candidate loop ran more instructions and ~25 % slower
-/// at N = 1000.)
+/// j > i closer than the cut, ascending, its spring carried over from the old list. (A
+/// branch-free version of the candidate loop ran more instructions and ~25 % slower at
+/// N = 1000.)
 void add_rows(const BuildInput& in, std::size_t begin, std::size_t end,
               std::vector<std::uint32_t>& first, std::vector<std::uint32_t>& second,
               std::vector<double>& history, std::vector<std::uint32_t>& row) {

@@ -88,7 +88,7 @@ TEST(TouchingPairs, ScalarFindsExactlyTheOverlappingPairsAndForgetsTheOpenSpring
 /// Scalar and AVX-512 passes over [begin, end) of copies of one list: the same bits. Returns
 /// the number of touching pairs.
 std::size_t expect_same_bits(const PairList& list, std::size_t begin, std::size_t end,
-                      const std::string& what) {
+                             const std::string& what) {
   PairList a = list, b = list;
   std::vector<std::uint32_t> ta(a.first.size()), tb(b.first.size());
   const TouchingPairs ra =
